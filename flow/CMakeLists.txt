@@ -8,15 +8,20 @@ find_package(Belos REQUIRED)
 find_package(MueLu REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 
+# the grid layer both libraries below need: halo exchange and the multigrid pressure preconditioner
+add_library(bubbly_flow_grid STATIC src/halo.cpp src/multigrid.cpp)
+target_include_directories(bubbly_flow_grid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(bubbly_flow_grid PUBLIC bubbly_coupler PRIVATE bubbly_warnings)
+
 # Trilinos headers stay in pressure_solver.cpp and linear_system.cpp alone (each such unit costs ~20 s to compile)
 add_library(bubbly_trilinos STATIC src/pressure_solver.cpp src/linear_system.cpp)
 target_include_directories(bubbly_trilinos PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(bubbly_trilinos SYSTEM PRIVATE ${Tpetra_INCLUDE_DIRS} ${Belos_INCLUDE_DIRS}
                                                           ${MueLu_INCLUDE_DIRS})
-target_link_libraries(bubbly_trilinos PUBLIC bubbly_coupler
+target_link_libraries(bubbly_trilinos PUBLIC bubbly_flow_grid bubbly_coupler
                       PRIVATE ${MueLu_LIBRARIES} ${Belos_LIBRARIES} ${Tpetra_LIBRARIES} bubbly_warnings)
 
-add_library(bubbly_flow STATIC src/halo.cpp src/boundary.cpp src/projection.cpp src/simple.cpp
+add_library(bubbly_flow STATIC src/boundary.cpp src/projection.cpp src/simple.cpp
             src/output.cpp src/averages.cpp src/coupling_fields.cpp)
 target_include_directories(bubbly_flow PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(bubbly_flow SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -103,7 +103,11 @@ endfunction()
 bubbly_flow_check(flow_cavity_re100_ghia "regression" cavity --re 100 --cells 32 --tolerance 0.02)
 bubbly_flow_check(flow_cavity_re1000_ghia "regression" cavity --re 1000 --cells 64 --tolerance 0.03)
 bubbly_flow_check(flow_taylor_green_order "regression" taylor-green --cells 16 32 64 --min-order 1.8)
-bubbly_flow_check(flow_rank_independence "mpi;regression" ranks --ranks 1 2 3 4 5 7 --tolerance 1e-6)
+# the multigrid preconditioner does the same arithmetic on any layout: the same CG iterations
+bubbly_flow_check(flow_rank_independence "mpi;regression" ranks --ranks 1 2 3 4 5 7 --tolerance 1e-6
+                  --max-iteration-spread 1)
+bubbly_flow_check(flow_rank_independence_amg "mpi;regression" --set "solver.pressure_preconditioner=\"amg\""
+                  ranks --ranks 1 2 5 --tolerance 1e-6 --max-iteration-spread 3)
 bubbly_flow_check(flow_restart "mpi;regression" restart --ranks 2 3)
 bubbly_flow_check(flow_time_averages "regression" averages --cells 64 --ranks 2)
 bubbly_flow_check(flow_variable_liquid_fraction "mpi;regression" porosity --ranks 1 3)
@@ -142,6 +146,17 @@ bubbly_cli_test(flow_cli_ab2_dt "stable for dt \\(nu sum 4/h\\^2 \\+ U sum 2/h\\
                 --set "initial.velocity=3.0")
 
 # manufactured solution through the solver library (its own executable: it needs MPI_Init)
+# the multigrid pressure preconditioner: convergence rate, exact coarsest solve, and the same
+# operator bit for bit on 1 and 3 ranks
+add_executable(bubbly_multigrid_test unit/test_multigrid.cpp)
+target_link_libraries(bubbly_multigrid_test PRIVATE bubbly_flow_grid GTest::gtest bubbly_warnings)
+add_test(NAME flow_multigrid COMMAND bubbly_multigrid_test)
+add_test(NAME flow_multigrid_3_ranks
+         COMMAND mpirun --oversubscribe -np 3 $<TARGET_FILE:bubbly_multigrid_test>
+                 --gtest_filter=Multigrid.SameOperatorOnEveryRankLayout)
+set_tests_properties(flow_multigrid PROPERTIES LABELS "unit")
+set_tests_properties(flow_multigrid_3_ranks PROPERTIES LABELS "unit;mpi"
+                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 add_executable(bubbly_mms_test unit/test_mms.cpp)
 target_link_libraries(bubbly_mms_test PRIVATE bubbly_flow GTest::gtest bubbly_warnings)
 add_test(NAME flow_manufactured_variable_porosity COMMAND bubbly_mms_test)

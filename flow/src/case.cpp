@@ -283,6 +283,10 @@ Case read_case(const std::string &path, const std::vector<std::string> &override
                                         "relative residual of the pressure solve");
   c.solver.pressure_max_iterations = int(in.integer("solver", "pressure_max_iterations", 500,
                                                     {1.0, 1e6, false}, "CG iteration limit"));
+  const std::vector<std::string> preconditioners{"multigrid", "amg"};
+  c.solver.pressure_preconditioner =
+      in.choice("solver", "pressure_preconditioner", "multigrid", preconditioners,
+                "preconditioner of the pressure CG: geometric multigrid or MueLu AMG");
 
   const std::vector<std::string> krylov{"bicgstab", "gmres"};
   c.solver.momentum_solver = in.choice("solver", "momentum_solver", "bicgstab", krylov,

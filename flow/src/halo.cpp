@@ -46,6 +46,7 @@ HaloExchange::HaloExchange(MPI_Comm comm, const std::vector<IndexBox> &boxes,
   // what each rank sends from: its cells, plus the carried layer beyond a high boundary
   auto source = [&](int q) {
     IndexBox b = boxes[std::size_t(q)];
+    if (b.empty()) return b;  // a rank without cells (a coarse multigrid level) carries nothing
     for (int d = 0; d < 3; ++d)
       if (carry_high[std::size_t(d)] && !periodic[std::size_t(d)] && b.hi[d] == cells[d])
         b.hi[d] += 1;

@@ -229,6 +229,7 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
     fs.vreman_cs = c.solver.vreman_cs;
     fs.dt = c.dt;
     fs.pressure_tolerance = c.solver.pressure_tolerance;
+    fs.pressure_preconditioner = c.solver.pressure_preconditioner;
     fs.pressure_max_iterations = c.solver.pressure_max_iterations;
     fs.boundaries = c.boundaries;
     if (rank == 0) print_open_boundaries(c);

@@ -13,6 +13,7 @@
 
 #include "boundary.h"
 #include "halo.h"
+#include "multigrid.h"
 
 namespace bubbly::flow {
 
@@ -46,6 +47,34 @@ class ProjectedPreconditioner : public Operator {
  private:
   Teuchos::RCP<Operator> inner_;
   Teuchos::RCP<Vector> ones_;
+};
+
+// The geometric multigrid V-cycle as a Tpetra operator: Y = alpha M X + beta Y.
+class MultigridPreconditioner : public Operator {
+ public:
+  MultigridPreconditioner(GeometricMultigrid &mg, Teuchos::RCP<const Map> map)
+      : mg_(mg), map_(std::move(map)) {}
+  Teuchos::RCP<const Map> getDomainMap() const override { return map_; }
+  Teuchos::RCP<const Map> getRangeMap() const override { return map_; }
+  void apply(const Vector &x, Vector &y,
+             Teuchos::ETransp /*mode: M is symmetric*/ = Teuchos::NO_TRANS,
+             SC alpha = Teuchos::ScalarTraits<SC>::one(),
+             SC beta = Teuchos::ScalarTraits<SC>::zero()) const override {
+    const std::size_t n = x.getLocalLength();
+    out_.resize(n);
+    for (std::size_t v = 0; v < x.getNumVectors(); ++v) {
+      auto in = x.getData(v);
+      mg_.apply(in.getRawPtr(), out_.data());
+      auto yv = y.getDataNonConst(v);
+      for (std::size_t q = 0; q < n; ++q)
+        yv[q] = beta == 0.0 ? alpha * out_[q] : alpha * out_[q] + beta * yv[q];
+    }
+  }
+
+ private:
+  GeometricMultigrid &mg_;
+  Teuchos::RCP<const Map> map_;
+  mutable std::vector<double> out_;
 };
 
 struct PressureSolver::Impl {
@@ -126,6 +155,43 @@ struct PressureSolver::Impl {
     });
     A->fillComplete();
   }
+  // The multigrid's fine face weights, the same coefficients row() puts in the matrix: the
+  // low d-face of every owned cell and the boundary face beyond a high wall.
+  std::unique_ptr<GeometricMultigrid> gmg;
+  void set_multigrid_weights(const Field &eps, const std::array<const Field *, 3> *w) {
+    for (int d = 0; d < 3; ++d) {
+      const std::size_t dd = std::size_t(d);
+      Field &out = gmg->weight(d);
+      IndexBox faces = owned;
+      if (!bc.periodic(d) && faces.hi[d] == cells[dd]) faces.hi[d] += 1;
+      const std::size_t ta = d == 0 ? 1 : 0, tb = d == 2 ? 1 : 2;
+      coupler::for_each_cell(faces, [&](int i, int j, int k) {
+        const std::array<int, 3> c{i, j, k};
+        double wt = 0;
+        if (cells[dd] == 1 && bc.periodic(d)) {
+          wt = 0;  // a single periodic layer: nothing varies along d
+        } else if (bc.periodic(d) || (c[dd] > 0 && c[dd] < cells[dd])) {
+          std::array<int, 3> below = c;
+          below[dd] -= 1;
+          wt = (w ? (*(*w)[dd])(i, j, k)
+                  : 0.5 * (eps(i, j, k) + eps(below[0], below[1], below[2]))) *
+               inv_h2[dd];
+        } else if (bc.at(d, c[dd] == 0 ? 0 : 1, c[ta], c[tb]).type == BoundaryType::outlet) {
+          std::array<int, 3> inside = c;  // the cell next to the outlet face
+          if (c[dd] > 0) inside[dd] -= 1;
+          wt = 2.0 * (w ? (*(*w)[dd])(i, j, k) : eps(inside[0], inside[1], inside[2])) * inv_h2[dd];
+        }
+        out(i, j, k) = wt;
+      });
+    }
+    gmg->update();
+  }
+  void refresh_preconditioner(const Field &eps, const std::array<const Field *, 3> *w = nullptr) {
+    if (gmg)
+      set_multigrid_weights(eps, w);
+    else
+      MueLu::ReuseTpetraPreconditioner(A, *M);  // same aggregates, new operators
+  }
   Teuchos::RCP<Belos::SolverManager<SC, Vector, Operator>> solver;
   Teuchos::RCP<Belos::LinearProblem<SC, Vector, Operator>> problem;
 };
@@ -134,7 +200,7 @@ PressureSolver::PressureSolver(MPI_Comm comm, HaloExchange &halo, const Boundari
                                const std::array<int, 3> &cells,
                                const std::array<double, 3> &spacing,
                                const std::vector<IndexBox> &boxes, double tolerance,
-                               int max_iterations)
+                               int max_iterations, const std::string &preconditioner)
     : impl_(std::make_unique<Impl>()) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
@@ -170,30 +236,39 @@ PressureSolver::PressureSolver(MPI_Comm comm, HaloExchange &halo, const Boundari
   m.ones = Teuchos::rcp(new Vector(map, 1));
   m.ones->putScalar(1.0);
 
-  // Smoothed-aggregation AMG with Chebyshev smoothing: a polynomial in A, so the smoother is
-  // the same on any rank count (Gauss-Seidel would be block-Jacobi across ranks). A small
-  // coarse level relaxed by symmetric Gauss-Seidel: MueLu's default direct coarse solve did not
-  // converge on 2 ranks here (DESIGN.md). Degree 2: on the 64^3 cavity degree 1/2/3 took 17/13/10
-  // CG iterations, 2.7/2.9/3.2 s.
-  Teuchos::ParameterList &mp = m.amg;
-  mp.set("verbosity", "none");
-  mp.set("multigrid algorithm", "sa");
-  mp.set("smoother: type", "CHEBYSHEV");
-  mp.sublist("smoother: params").set("chebyshev: degree", 2);
-  mp.set("coarse: type", "RELAXATION");
-  mp.sublist("coarse: params").set("relaxation: type", "Symmetric Gauss-Seidel");
-  mp.sublist("coarse: params").set("relaxation: sweeps", 4);
-  mp.set("coarse: max size", 50);
-  mp.set("aggregation: type", "uncoupled");
-  Teuchos::RCP<Operator> Aop = m.A;
-  m.M = MueLu::CreateTpetraPreconditioner(Aop, mp);
+  Teuchos::RCP<Operator> prec;
+  if (preconditioner == "multigrid") {
+    const std::array<bool, 3> periodic{bc.periodic(0), bc.periodic(1), bc.periodic(2)};
+    m.gmg = std::make_unique<GeometricMultigrid>(comm, boxes, cells, periodic, m.singular);
+    m.set_multigrid_weights(unit, nullptr);
+    prec = Teuchos::rcp(new MultigridPreconditioner(*m.gmg, map));
+  } else {
+    // Smoothed-aggregation AMG with Chebyshev smoothing: a polynomial in A, so the smoother is
+    // the same on any rank count (Gauss-Seidel would be block-Jacobi across ranks). A small
+    // coarse level relaxed by symmetric Gauss-Seidel: MueLu's default direct coarse solve did
+    // not converge on 2 ranks here (DESIGN.md). Degree 2: on the 64^3 cavity degree 1/2/3 took
+    // 17/13/10 CG iterations, 2.7/2.9/3.2 s.
+    Teuchos::ParameterList &mp = m.amg;
+    mp.set("verbosity", "none");
+    mp.set("multigrid algorithm", "sa");
+    mp.set("smoother: type", "CHEBYSHEV");
+    mp.sublist("smoother: params").set("chebyshev: degree", 2);
+    mp.set("coarse: type", "RELAXATION");
+    mp.sublist("coarse: params").set("relaxation: type", "Symmetric Gauss-Seidel");
+    mp.sublist("coarse: params").set("relaxation: sweeps", 4);
+    mp.set("coarse: max size", 50);
+    mp.set("aggregation: type", "uncoupled");
+    Teuchos::RCP<Operator> Aop = m.A;
+    m.M = MueLu::CreateTpetraPreconditioner(Aop, mp);
+    prec = m.M;
+  }
   m.problem = Teuchos::rcp(new Belos::LinearProblem<SC, Vector, Operator>(m.A, m.x, m.b));
   // Outlet rows only gain diagonal (2 eps_f / h^2 for the face at the outlet), so the matrix
   // stays a symmetric M-matrix with constant-like near null space for smoothed aggregation.
   if (m.singular)
-    m.problem->setRightPrec(Teuchos::rcp(new ProjectedPreconditioner(m.M, m.ones)));
+    m.problem->setRightPrec(Teuchos::rcp(new ProjectedPreconditioner(prec, m.ones)));
   else
-    m.problem->setRightPrec(m.M);
+    m.problem->setRightPrec(prec);
   auto params = Teuchos::rcp(new Teuchos::ParameterList);
   params->set("Convergence Tolerance", tolerance);
   params->set("Maximum Iterations", max_iterations);
@@ -207,15 +282,14 @@ void PressureSolver::set_liquid_fraction(const Field &eps) {
   auto &m = *impl_;
   m.A->resumeFill();
   m.assemble(eps, /*insert=*/false);
-  // keep the aggregates, recompute the operators of the hierarchy for the new weights
-  MueLu::ReuseTpetraPreconditioner(m.A, *m.M);
+  m.refresh_preconditioner(eps);
 }
 
 void PressureSolver::set_face_weights(const std::array<const Field *, 3> &w) {
   auto &m = *impl_;
   m.A->resumeFill();
   m.assemble(*w[0], /*insert=*/false, &w);
-  MueLu::ReuseTpetraPreconditioner(m.A, *m.M);
+  m.refresh_preconditioner(*w[0], &w);
 }
 
 SolveReport PressureSolver::solve(const Field &rhs, Field &phi) {

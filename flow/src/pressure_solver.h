@@ -1,13 +1,15 @@
 // The pressure Poisson equation of the projection step, -lap(phi) = -rhs on the cell grid with
 // zero normal gradient at walls and inflows and phi = 0 at outlets (singular without any
-// outlet), solved by CG preconditioned with MueLu smoothed-aggregation AMG (Trilinos Tpetra +
-// Belos + MueLu). The only translation unit that sees Trilinos headers.
+// outlet), solved by Belos CG preconditioned with one V-cycle of the geometric multigrid
+// (multigrid.h, the default) or with MueLu smoothed-aggregation AMG (Trilinos Tpetra + Belos +
+// MueLu). With linear_system.cpp the only translation units that see Trilinos headers.
 #pragma once
 
 #include <mpi.h>
 
 #include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "field.h"
@@ -27,10 +29,12 @@ class PressureSolver {
  public:
   PressureSolver(MPI_Comm comm, HaloExchange &halo, const Boundaries &bc,
                  const std::array<int, 3> &cells, const std::array<double, 3> &spacing,
-                 const std::vector<IndexBox> &boxes, double tolerance, int max_iterations);
+                 const std::vector<IndexBox> &boxes, double tolerance, int max_iterations,
+                 const std::string &preconditioner = "multigrid");  // or "amg"
   ~PressureSolver();
   // Sets the face weights of div(eps_f grad) from the cell liquid fraction (halo filled) and
-  // refreshes the AMG hierarchy (same aggregates, new values).
+  // refreshes the preconditioner (multigrid: new coarse weights; AMG: same aggregates, new
+  // values).
   void set_liquid_fraction(const Field &eps);
   // Sets general face weights (SIMPLE: eps_f^2 / a_P): w[d](i, j, k) on the low d-face of cell
   // (i, j, k), filled on the faces of owned cells and their high neighbours (halo, and the

@@ -34,7 +34,8 @@ ProjectionSolver::ProjectionSolver(MPI_Comm comm, const std::vector<IndexBox> &b
       open_ = open_ || t == BoundaryType::inflow || s.boundaries.has_outlet(d, side);
     }
   pressure_ = std::make_unique<PressureSolver>(comm, halo_, s.boundaries, s.cells, s.spacing, boxes,
-                                               s.pressure_tolerance, s.pressure_max_iterations);
+                                               s.pressure_tolerance, s.pressure_max_iterations,
+                                               s.pressure_preconditioner);
   if (s.scheme == "simple") setup_simple();
 }
 
@@ -165,7 +166,6 @@ void ProjectionSolver::viscosity_and_divergence() {
     inner.lo[d] += 1;
     inner.hi[d] -= 1;
   }
-  std::array<const Field *, 3> vel{&u_, &v_, &w_};
   const double delta[3] = {h[0], h[1], h[2]};
   if (!s_.vreman) {  // laminar: mu_eff stays mu; only the divergence is needed
     const std::ptrdiff_t sy = L.stride(1), sz = L.stride(2);
@@ -179,39 +179,37 @@ void ProjectionSolver::viscosity_and_divergence() {
     });
     return;
   }
-  coupler::for_each_cell(inner, [&](int i, int j, int k) {
-    const std::array<int, 3> c{i, j, k};
-    double alpha[3][3];  // alpha[a][b] = d u_b / d x_a at the cell centre
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) {
-        const Field &ub = *vel[std::size_t(b)];
-        std::array<int, 3> p = c, q = c;
-        if (s_.cells[std::size_t(a)] == 1) {
-          alpha[a][b] = 0;
-          continue;
-        }
-        if (a == b) {
-          p[std::size_t(a)] += 1;
-          alpha[a][b] = (ub(p[0], p[1], p[2]) - ub(i, j, k)) / h[std::size_t(a)];
-        } else {
-          // central differences along a at the two b-faces of the cell, averaged
-          std::array<int, 3> pb = c, qb = c;
-          p[std::size_t(a)] += 1;
-          q[std::size_t(a)] -= 1;
-          pb = p;
-          qb = q;
-          pb[std::size_t(b)] += 1;
-          qb[std::size_t(b)] += 1;
-          alpha[a][b] = 0.25 *
-                        (ub(p[0], p[1], p[2]) - ub(q[0], q[1], q[2]) + ub(pb[0], pb[1], pb[2]) -
-                         ub(qb[0], qb[1], qb[2])) /
-                        h[std::size_t(a)];
+  // alpha[a][b] = d u_b / d x_a at the cell centre: the normal derivatives across the cell,
+  // the others by central differences along a at the two b-faces of the cell, averaged
+  const std::array<std::ptrdiff_t, 3> st{1, L.stride(1), L.stride(2)};
+  const std::array<const double *, 3> ud{u_.data(), v_.data(), w_.data()};
+  std::array<double, 3> inv_h{}, quarter_inv_h{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const bool flat = s_.cells[a] == 1;  // nothing varies along a
+    inv_h[a] = flat ? 0.0 : 1.0 / h[a];
+    quarter_inv_h[a] = 0.25 * inv_h[a];
+  }
+  double *mu = mu_eff_.data(), *dv = div_.data();
+  coupler::for_each_row(inner, [&](int j, int k) {
+    const std::ptrdiff_t o0 = std::ptrdiff_t(L.index(inner.lo[0], j, k));
+    for (std::ptrdiff_t o = o0; o < o0 + inner.extent(0); ++o) {
+      double alpha[3][3];
+      for (std::size_t a = 0; a < 3; ++a) {
+        const std::ptrdiff_t sa = st[a];
+        for (std::size_t b = 0; b < 3; ++b) {
+          const double *q = ud[b];
+          if (a == b) {
+            alpha[a][b] = (q[o + sa] - q[o]) * inv_h[a];
+          } else {
+            const std::ptrdiff_t sb = st[b];
+            alpha[a][b] =
+                (q[o + sa] - q[o - sa] + q[o + sa + sb] - q[o - sa + sb]) * quarter_inv_h[a];
+          }
         }
       }
-    div_(i, j, k) = alpha[0][0] + alpha[1][1] + alpha[2][2];
-    const double mu_t =
-        s_.vreman ? stencil::vreman_viscosity(alpha, delta, s_.density, s_.vreman_cs) : 0.0;
-    mu_eff_(i, j, k) = s_.viscosity + mu_t;
+      dv[o] = alpha[0][0] + alpha[1][1] + alpha[2][2];
+      mu[o] = s_.viscosity + stencil::vreman_viscosity(alpha, delta, s_.density, s_.vreman_cs);
+    }
   });
 }
 

@@ -32,6 +32,7 @@ struct FlowSettings {
   double dt = 0;
   double pressure_tolerance = 1e-8;
   int pressure_max_iterations = 500;
+  std::string pressure_preconditioner = "multigrid";  // multigrid | amg
   Boundaries boundaries;
   // "projection" (explicit AB2 + pressure projection) or "simple" (implicit backward Euler,
   // SIMPLE outer iterations, seed §3.3.1)

@@ -136,6 +136,7 @@ def ranks(args, work):
     case = os.path.join(args.root, "cases", "cavity", "case.toml")
     ref = None
     worst = 0.0
+    counts = []
     for r in args.ranks:
         out = os.path.join(work, "ranks%d" % r)
         log = run_flow(args, case, r, ["grid.cells=[30,26,1]", "domain.hi=[1.0,1.0,0.03]", "time.dt=0.008",
@@ -144,6 +145,7 @@ def ranks(args, work):
                                        "output.progress_every=%d" % args.steps], out)
         last = [l for l in log.splitlines() if l.startswith("step %d/%d" % (args.steps, args.steps))][0]
         its = re.search(r"p: (\d+) it", last).group(1)
+        counts.append(int(its))
         simple = re.search(r"SIMPLE (\d+) it.*mom: (\d+) it", last)
         if simple:
             its += ", SIMPLE outer iterations %s, momentum BiCGStab/GMRES iterations %s" % simple.groups()
@@ -163,6 +165,11 @@ def ranks(args, work):
             return 1
     ok = worst <= args.tolerance
     print("%s: largest relative deviation %.2e, tolerance %.0e" % ("PASS" if ok else "FAIL", worst, args.tolerance))
+    spread = max(counts) - min(counts)
+    if spread > args.max_iteration_spread:
+        print("FAIL: pressure CG iteration counts %s differ by %d across the layouts (at most %d allowed)"
+              % (counts, spread, args.max_iteration_spread))
+        ok = False
     return 0 if ok else 1
 
 
@@ -527,6 +534,8 @@ def main():
     r.add_argument("--ranks", type=int, nargs="+", default=[1, 2, 3, 4, 5, 7])
     r.add_argument("--tolerance", type=float, default=1e-6)
     r.add_argument("--steps", type=int, default=100)
+    r.add_argument("--max-iteration-spread", type=int, default=2,
+                   help="largest allowed difference of the last step's pressure CG iterations")
     av = sub.add_parser("averages")
     av.add_argument("--cells", type=int, default=32)
     av.add_argument("--ranks", type=int, nargs="+", default=[2])

@@ -1,0 +1,90 @@
+// Geometric multigrid V-cycle for the pressure equation -div(w grad phi) = b on the cell grid
+// (the 7-point operator of PressureSolver), used as the CG preconditioner in place of AMG.
+//
+// Why: on the structured grid the hierarchy is known, so the coarse operators are sums of face
+// weights (no Galerkin triple products) and rebuilding them when the liquid fraction changes,
+// every coupled step, costs a few passes over the grid instead of an AMG set-up.
+//
+// How: coarse cell I holds the fine cells r I .. r I + r - 1 (r = 2 per axis while the axis has
+// more than one cell; the last coarse cell of an odd axis holds one) in global indices, and
+// belongs to the owner of its first fine cell, so every level's partition follows from the
+// fine boxes and the arithmetic does not depend on the rank layout. The coarse face weight is
+// the sum of the fine weights on that face times D_fine / D_coarse, the ratio of the distances
+// between the cell centres across it (to the boundary for a boundary face): the rediscretised
+// operator, since the Galerkin one with piecewise-constant transfer is D_c / D_f (2 for whole
+// cells) times too stiff, and a coarse correction that strong or weaker diverges or stalls (an
+// odd axis's one-child end cell has D = 1.5 or 0.5 fine cells, not 2 or 1).
+// Smoothing: two red-black Gauss-Seidel sweeps by global parity, symmetric (red-black before,
+// black-red after; on the 64^3 cavity one sweep took 14 CG iterations, two 6, three 5), so the
+// cycle is a symmetric operator, as CG needs. Restriction sums the children, prolongation copies
+// the parent. The coarsest level (at most kCoarsestCells) is gathered on every rank and solved by a
+// dense Cholesky factor (with the constants added where the operator is singular). Boundary faces
+// carry their Dirichlet weight (outlets) or 0 (walls): the ghost values there stay 0.
+#pragma once
+
+#include <mpi.h>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "field.h"
+#include "halo.h"
+
+namespace bubbly::flow {
+
+class GeometricMultigrid {
+ public:
+  static constexpr std::int64_t kCoarsestCells = 256;
+
+  GeometricMultigrid(MPI_Comm comm, const std::vector<IndexBox> &boxes,
+                     const std::array<int, 3> &cells, const std::array<bool, 3> &periodic,
+                     bool singular, int smoothing_sweeps = 2);
+  ~GeometricMultigrid();
+
+  // Fine face weights (1/h^2 included): weight(d)(i, j, k) on the low d-face of cell (i, j, k),
+  // to be filled for the owned cells and, for those next to a non-periodic high boundary, the
+  // boundary face beyond them (index cells[d]). Then update().
+  Field &weight(int d) { return levels_.front().w[std::size_t(d)]; }
+  // Builds diagonals, the coarse weights and the coarsest factor from weight(d).
+  void update();
+  // out = one V-cycle applied to in (zero initial guess); both in owned-box storage order.
+  void apply(const double *in, double *out);
+
+  int levels() const { return int(levels_.size()); }
+  std::array<int, 3> coarsest_cells() const { return levels_.back().cells; }
+
+ private:
+  struct Level {
+    std::array<int, 3> cells{};
+    std::array<int, 3> ratio{1, 1, 1};         // to the next coarser level
+    std::array<std::vector<double>, 3> edges;  // cell boundaries along each axis, fine cells
+    IndexBox owned;
+    std::unique_ptr<HaloExchange> halo;
+    std::array<Field, 3> w;
+    Field inv_diag, x, b, r;
+  };
+  // distance between the centres of the cells on both sides of face `face` along d (of the
+  // cell and the boundary at a non-periodic end), in fine cells
+  double centre_distance(const Level &l, int d, int face) const;
+  void smooth(Level &l, int first_colour, bool x_is_zero);
+  void residual(Level &l);
+  void restrict_to(Level &fine, Level &coarse);
+  void prolong_from(Level &coarse, Level &fine);
+  void cycle(std::size_t level);
+  void factor_coarsest();
+  void solve_coarsest();
+
+  MPI_Comm comm_;
+  std::array<bool, 3> periodic_{};
+  bool singular_ = true;
+  int sweeps_ = 1;
+  std::vector<Level> levels_;
+  // coarsest level: every rank's owned cells in gather order, their global linear index, and
+  // the dense Cholesky factor (row-major lower triangle) of its matrix
+  std::vector<int> gather_counts_, gather_displs_;
+  std::vector<int> gather_index_;
+  std::vector<double> gathered_, solution_, cholesky_;
+};
+
+}  // namespace bubbly::flow
