@@ -51,14 +51,25 @@ void CouplingFields::fill(ProjectionSolver &s, coupler::CellArray &out) {
   auto pressure = [&](int i, int j, int k) { return p(i, j, k); };
   int offset = 0;
   for (const auto &f : c_.coupling.fields_out) {
-    q = 0;
-    coupler::for_each_cell(own_, [&](int i, int j, int k) {
-      if (f.name == "u") {
+    // one loop per field (the name is looked at once, not per cell)
+    auto each = [&](auto &&body) {
+      q = 0;
+      coupler::for_each_cell(own_, [&](int i, int j, int k) {
+        body(i, j, k);
+        ++q;
+      });
+    };
+    if (f.name == "u") {
+      each([&](int i, int j, int k) {
         for (int c = 0; c < 3; ++c) out.at(offset + c, i, j, k) = now[3 * q + std::size_t(c)];
-      } else if (f.name == "grad_p") {
+      });
+    } else if (f.name == "grad_p") {
+      each([&](int i, int j, int k) {
         for (int d = 0; d < 3; ++d) out.at(offset + d, i, j, k) = derivative(pressure, d, i, j, k);
-      } else if (f.name == "DuDt") {
-        // du/dt + (u . grad) u at the cell centre
+      });
+    } else if (f.name == "DuDt") {
+      // du/dt + (u . grad) u at the cell centre
+      each([&](int i, int j, int k) {
         for (int c = 0; c < 3; ++c) {
           auto uc = [&](int a, int b, int e) { return U(c, a, b, e); };
           double adv = 0;
@@ -67,20 +78,22 @@ void CouplingFields::fill(ProjectionSolver &s, coupler::CellArray &out) {
           out.at(offset + c, i, j, k) =
               (now[3 * q + std::size_t(c)] - previous_velocity_[3 * q + std::size_t(c)]) / dt + adv;
         }
-      } else if (f.name == "vorticity") {
-        auto ux = [&](int a, int b, int e) { return U(0, a, b, e); };
-        auto uy = [&](int a, int b, int e) { return U(1, a, b, e); };
-        auto uz = [&](int a, int b, int e) { return U(2, a, b, e); };
+      });
+    } else if (f.name == "vorticity") {
+      auto ux = [&](int a, int b, int e) { return U(0, a, b, e); };
+      auto uy = [&](int a, int b, int e) { return U(1, a, b, e); };
+      auto uz = [&](int a, int b, int e) { return U(2, a, b, e); };
+      each([&](int i, int j, int k) {
         out.at(offset + 0, i, j, k) = derivative(uz, 1, i, j, k) - derivative(uy, 2, i, j, k);
         out.at(offset + 1, i, j, k) = derivative(ux, 2, i, j, k) - derivative(uz, 0, i, j, k);
         out.at(offset + 2, i, j, k) = derivative(uy, 0, i, j, k) - derivative(ux, 1, i, j, k);
-      } else if (f.name == "eps_l") {
-        out.at(offset, i, j, k) = s.eps()(i, j, k);
-      } else if (f.name == "p") {
-        out.at(offset, i, j, k) = p(i, j, k);
-      }
-      ++q;
-    });
+      });
+    } else if (f.name == "eps_l") {
+      const Field &eps = s.eps();
+      each([&](int i, int j, int k) { out.at(offset, i, j, k) = eps(i, j, k); });
+    } else if (f.name == "p") {
+      each([&](int i, int j, int k) { out.at(offset, i, j, k) = p(i, j, k); });
+    }
     offset += f.components;
   }
   previous_velocity_.swap(now);
