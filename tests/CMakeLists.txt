@@ -148,7 +148,7 @@ bubbly_cli_test(flow_cli_ab2_dt "stable for dt \\(nu sum 4/h\\^2 \\+ U sum 2/h\\
 # manufactured solution through the solver library (its own executable: it needs MPI_Init)
 # the multigrid pressure preconditioner: convergence rate, exact coarsest solve, and the same
 # operator bit for bit on 1 and 3 ranks
-add_executable(bubbly_multigrid_test unit/test_multigrid.cpp)
+add_executable(bubbly_multigrid_test unit/test_multigrid.cpp unit/mpi_gtest_main.cpp)
 target_link_libraries(bubbly_multigrid_test PRIVATE bubbly_flow_grid GTest::gtest bubbly_warnings)
 add_test(NAME flow_multigrid COMMAND bubbly_multigrid_test)
 add_test(NAME flow_multigrid_3_ranks
@@ -157,7 +157,7 @@ add_test(NAME flow_multigrid_3_ranks
 set_tests_properties(flow_multigrid PROPERTIES LABELS "unit")
 set_tests_properties(flow_multigrid_3_ranks PROPERTIES LABELS "unit;mpi"
                      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
-add_executable(bubbly_mms_test unit/test_mms.cpp)
+add_executable(bubbly_mms_test unit/test_mms.cpp unit/mpi_gtest_main.cpp)
 target_link_libraries(bubbly_mms_test PRIVATE bubbly_flow GTest::gtest bubbly_warnings)
 add_test(NAME flow_manufactured_variable_porosity COMMAND bubbly_mms_test)
 add_test(NAME flow_manufactured_variable_porosity_3_ranks

@@ -101,6 +101,31 @@ struct PressureSolver::Impl {
   }
   // With `w` (SIMPLE) the face weights are given: w[d](i, j, k) on the low d-face of cell
   // (i, j, k), halo faces included; otherwise they are the face average of eps.
+  // Coefficient of the low d-face of cell f (f[d] = cells[d]: the high boundary face), the
+  // weight w / h^2 of that face in the rows of both cells: w is the given face weight or the
+  // face average of eps. A wall or inflow face has none (zero normal gradient); an outlet face
+  // 2 w / h^2, with phi = 0 on the boundary plane half a cell away (eps there the cell's own).
+  double face_weight(int d, const std::array<int, 3> &f, const Field &eps,
+                     const std::array<const Field *, 3> *w) const {
+    const std::size_t dd = std::size_t(d);
+    if (bc.periodic(d)) {
+      if (cells[dd] == 1) return 0.0;  // a single periodic layer: no coupling
+    } else if (f[dd] == 0 || f[dd] == cells[dd]) {
+      const std::size_t ta = d == 0 ? 1 : 0, tb = d == 2 ? 1 : 2;
+      if (bc.at(d, f[dd] == 0 ? 0 : 1, f[ta], f[tb]).type != BoundaryType::outlet) return 0.0;
+      std::array<int, 3> inside = f;
+      if (f[dd] > 0) inside[dd] -= 1;
+      return 2.0 * (w ? (*(*w)[dd])(f[0], f[1], f[2]) : eps(inside[0], inside[1], inside[2])) *
+             inv_h2[dd];
+    }
+    std::array<int, 3> below = f;
+    below[dd] -= 1;
+    return (w ? (*(*w)[dd])(f[0], f[1], f[2])
+              : 0.5 * (eps(below[0], below[1], below[2]) + eps(f[0], f[1], f[2]))) *
+           inv_h2[dd];
+  }
+  // Row of -div(w grad) at cell (i, j, k): the face weights on the diagonal, minus each on the
+  // neighbour's column across an open face.
   int row(int i, int j, int k, const Field &eps, GO *cols, SC *vals,
           const std::array<const Field *, 3> *w = nullptr) const {
     int n = 0;
@@ -108,34 +133,19 @@ struct PressureSolver::Impl {
     const std::array<int, 3> c{i, j, k};
     for (int d = 0; d < 3; ++d)
       for (int s : {-1, 1}) {
-        std::array<int, 3> nb = c;
+        std::array<int, 3> nb = c, f = c;  // the neighbour and the face between them
         nb[std::size_t(d)] += s;
+        if (s > 0) f[std::size_t(d)] += 1;
+        const double wt = face_weight(d, f, eps, w);
+        diag += wt;
         const bool outside = nb[std::size_t(d)] < 0 || nb[std::size_t(d)] >= cells[std::size_t(d)];
-        if (outside && !bc.periodic(d)) {
-          // a wall or inflow: zero normal gradient (no term); an outlet: phi = 0 on the
-          // boundary plane, half a cell away (the eps_f there is the cell's own)
-          const std::size_t ta = d == 0 ? 1 : 0, tb = d == 2 ? 1 : 2;
-          const BoundarySpot at = bc.at(d, s > 0 ? 1 : 0, c[ta], c[tb]);
-          if (at.type == BoundaryType::outlet) {
-            std::array<int, 3> f = c;  // the outlet face: this cell's low or high d-face
-            if (s > 0) f[std::size_t(d)] += 1;
-            const double wf = w ? (*(*w)[std::size_t(d)])(f[0], f[1], f[2]) : eps(i, j, k);
-            diag += 2.0 * wf * inv_h2[std::size_t(d)];
-          }
-          continue;
-        }
-        if (cells[std::size_t(d)] == 1) continue;  // a single periodic layer: no coupling
-        std::array<int, 3> f = s > 0 ? nb : c;  // the face between c and nb: nb's or c's low face
-        const double wt = (w ? (*(*w)[std::size_t(d)])(f[0], f[1], f[2])
-                             : 0.5 * (eps(i, j, k) + eps(nb[0], nb[1], nb[2]))) *
-                          inv_h2[std::size_t(d)];
+        // a boundary face, or a single periodic layer: no neighbour column
+        if (bc.periodic(d) ? cells[std::size_t(d)] == 1 : outside) continue;
         cols[n] = GO(ids(nb[0], nb[1], nb[2]));
         vals[n] = -wt;
-        diag += wt;
         ++n;
       }
     const GO r = offset + GO(owned.offset(i, j, k));
-
     cols[n] = r;
     vals[n] = diag;
     return n + 1;
@@ -164,24 +174,8 @@ struct PressureSolver::Impl {
       Field &out = gmg->weight(d);
       IndexBox faces = owned;
       if (!bc.periodic(d) && faces.hi[d] == cells[dd]) faces.hi[d] += 1;
-      const std::size_t ta = d == 0 ? 1 : 0, tb = d == 2 ? 1 : 2;
       coupler::for_each_cell(faces, [&](int i, int j, int k) {
-        const std::array<int, 3> c{i, j, k};
-        double wt = 0;
-        if (cells[dd] == 1 && bc.periodic(d)) {
-          wt = 0;  // a single periodic layer: nothing varies along d
-        } else if (bc.periodic(d) || (c[dd] > 0 && c[dd] < cells[dd])) {
-          std::array<int, 3> below = c;
-          below[dd] -= 1;
-          wt = (w ? (*(*w)[dd])(i, j, k)
-                  : 0.5 * (eps(i, j, k) + eps(below[0], below[1], below[2]))) *
-               inv_h2[dd];
-        } else if (bc.at(d, c[dd] == 0 ? 0 : 1, c[ta], c[tb]).type == BoundaryType::outlet) {
-          std::array<int, 3> inside = c;  // the cell next to the outlet face
-          if (c[dd] > 0) inside[dd] -= 1;
-          wt = 2.0 * (w ? (*(*w)[dd])(i, j, k) : eps(inside[0], inside[1], inside[2])) * inv_h2[dd];
-        }
-        out(i, j, k) = wt;
+        out(i, j, k) = face_weight(d, {i, j, k}, eps, w);
       });
     }
     gmg->update();

@@ -148,11 +148,3 @@ TEST(ManufacturedVariablePorosity, SecondOrderVelocityAndExactContinuity) {
     EXPECT_GE(order, 1.8);
   }
 }
-
-int main(int argc, char **argv) {
-  MPI_Init(&argc, &argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  const int rc = RUN_ALL_TESTS();
-  MPI_Finalize();
-  return rc;
-}
