@@ -412,7 +412,7 @@ Case read_case(const std::string &path, const std::vector<std::string> &override
       fields("fields_in", {"bubble_volume:1", "phi:3"}, "cell fields received from the bubbles");
 
   c.coupling.min_liquid_fraction =
-      in.real("coupling", "min_liquid_fraction", 0.3, Bounds{0.0, 1.0, true},
+      in.real("coupling", "min_liquid_fraction", 0.55, Bounds{0.0, 1.0, true},
               "the bubbles' liquid fraction is kept at or above this (dense-region guard)");
 
   c.selftest.enabled = in.boolean("selftest", "enabled", false, "coupling self-test mode");

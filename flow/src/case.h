@@ -70,7 +70,11 @@ struct Case {
     int halo = 1;
     double watchdog = 120;
     // dense-region guard (seed §3.2 b): eps_l from the bubbles is kept at or above this
-    double min_liquid_fraction = 0.3;
+    // Above 0.5 for stability: the bubbles' reaction is lagged one flow step, and for light
+    // bubbles it is about -eps_g grad p^n, so against the implicit -eps_l grad p^{n+1} a
+    // pressure oscillation grows by eps_g / eps_l per step (0.82 at 0.55). With 0.3 the 5 mm
+    // T1 column diverged at t = 1.73 s where gas piled up under a slit (docs/case-file.md).
+    double min_liquid_fraction = 0.55;
     std::vector<coupler::FieldSpec> fields_out, fields_in;
   } coupling;
   struct SelfTest {
