@@ -38,8 +38,10 @@ import re, sys
 layout, steps, start, end, run, log = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), sys.argv[5], sys.argv[6]
 r = open(run).read()
 l = open(log).read()
-m = re.search(r"timers \(rank 0, s\): momentum (\S+)\s+halo (\S+)\s+pressure (\S+)\s+projection\+checks (\S+)", r)
-mom, halo, press, proj = map(float, m.groups())
+m = re.search(r"timers \(rank 0, s\): momentum (\S+)\s+halo (\S+)\s+pressure (\S+)\s+projection\+checks (\S+)"
+              r"\s+pressure operator refresh (\S+)", r)
+mom, halo, press, proj, refresh = map(float, m.groups())
+press += refresh  # the pressure column: operator + preconditioner refresh and the solve
 def timer(name):
     m = re.search(r"timer " + re.escape(name) + r"[^:]*: (\S+) s", l)
     return float(m.group(1)) if m else float("nan")
@@ -55,6 +57,6 @@ print("%-6s %8.1f | %8.1f %8.1f %8.1f %8.1f | %8.1f %8.1f %8.1f %8.1f | %7s" % (
     dsmc * per, forces * per, deposit * per, wait * per, atoms[-1] if atoms else "?"))
 PY
 done
-echo "flow: bubbly-flow's timers on its rank 0 (momentum, pressure, halo + projection); DSMC, forces (interpolation,"
+echo "flow: bubbly-flow's timers on its rank 0 (momentum, pressure: operator refresh + solve, halo + projection); DSMC, forces (interpolation,"
 echo "closures, integration, reaction), deposit (filter) and exch.wait (sending + waiting for the flow): the"
 echo "slowest LAMMPS rank. wall includes start-up."

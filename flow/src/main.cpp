@@ -470,8 +470,9 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
   if (solver && rank == 0) {
     const auto &t = solver->times();
     std::printf(
-        "timers (rank 0, s): momentum %.3f  halo %.3f  pressure %.3f  projection+checks %.3f\n",
-        t.momentum, t.halo, t.pressure, t.correction);
+        "timers (rank 0, s): momentum %.3f  halo %.3f  pressure %.3f  projection+checks %.3f  "
+        "pressure operator refresh %.3f\n",
+        t.momentum, t.halo, t.pressure, t.correction, t.operator_refresh);
   }
   if (link) {
     link->send_stop(c.steps);

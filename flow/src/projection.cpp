@@ -106,6 +106,34 @@ double ProjectionSolver::mass_residual(int i, int j, int k) const {
          (ef(i, j, k + 1, 0, 0, 1) * w_(i, j, k + 1) - ef(i, j, k, 0, 0, 1) * w_(i, j, k)) / h[2];
 }
 
+double ProjectionSolver::mass_residual_at(std::ptrdiff_t o) const {
+  // mass_residual(i, j, k) term by term (bitwise the same), by offsets
+  const auto h = s_.spacing;
+  const Padded &L = halo_.layout();
+  const std::ptrdiff_t sy = L.stride(1), sz = L.stride(2);
+  const double *e = eps_.data(), *u = u_.data(), *v = v_.data(), *w = w_.data();
+  auto ef = [&](std::ptrdiff_t q, std::ptrdiff_t s) { return 0.5 * (e[q] + e[q - s]); };
+  const double deps_dt =
+      bdf2_ ? (3.0 * e[o] - 4.0 * eps_old_.data()[o] + eps_older_.data()[o]) / (2.0 * s_.dt)
+            : (e[o] - eps_old_.data()[o]) / s_.dt;
+  return deps_dt + (ef(o + 1, 1) * u[o + 1] - ef(o, 1) * u[o]) / h[0] +
+         (ef(o + sy, sy) * v[o + sy] - ef(o, sy) * v[o]) / h[1] +
+         (ef(o + sz, sz) * w[o + sz] - ef(o, sz) * w[o]) / h[2];
+}
+
+const std::vector<std::ptrdiff_t> &ProjectionSolver::unknown_faces(int comp) {
+  if (!unknown_faces_built_) {
+    const Padded &L = halo_.layout();
+    for (int c = 0; c < 3; ++c)
+      coupler::for_each_cell(face_box(c), [&](int i, int j, int k) {
+        if (unknown_face(c, i, j, k))
+          unknown_faces_[std::size_t(c)].push_back(std::ptrdiff_t(L.index(i, j, k)));
+      });
+    unknown_faces_built_ = true;
+  }
+  return unknown_faces_[std::size_t(comp)];
+}
+
 bool ProjectionSolver::unknown_face(int comp, int i, int j, int k) const {
   // owned faces are the low faces of owned cells; the face at index 0 of a bounded axis is on
   // the boundary, prescribed unless it is an outlet; the high boundary face (index n) is an
@@ -322,14 +350,20 @@ void ProjectionSolver::measure(StepReport &rep) {
   const double dt = s_.dt;
   double div = 0, cfl = 0;
   std::array<int, 3> at = own.lo;
-  coupler::for_each_cell(own, [&](int i, int j, int k) {
-    div = std::max(div, std::fabs(mass_residual(i, j, k)));
-    double c = std::max({std::fabs(u_(i, j, k)) * dt / h[0], std::fabs(v_(i, j, k)) * dt / h[1],
-                         std::fabs(w_(i, j, k)) * dt / h[2]});
-    if (!std::isfinite(c)) c = HUGE_VAL;  // NaN or inf: the worst possible
-    if (c > cfl || (c == HUGE_VAL && cfl < HUGE_VAL)) {
-      cfl = c;
-      at = {i, j, k};
+  const Padded &L = halo_.layout();
+  const double *u = u_.data(), *v = v_.data(), *w = w_.data();
+  coupler::for_each_row(own, [&](int j, int k) {
+    const std::ptrdiff_t row = std::ptrdiff_t(L.index(own.lo[0], j, k)) - own.lo[0];
+    for (int i = own.lo[0]; i < own.hi[0]; ++i) {
+      const std::ptrdiff_t o = row + i;
+      div = std::max(div, std::fabs(mass_residual_at(o)));
+      double c = std::max(
+          {std::fabs(u[o]) * dt / h[0], std::fabs(v[o]) * dt / h[1], std::fabs(w[o]) * dt / h[2]});
+      if (!std::isfinite(c)) c = HUGE_VAL;  // NaN or inf: the worst possible
+      if (c > cfl || (c == HUGE_VAL && cfl < HUGE_VAL)) {
+        cfl = c;
+        at = {i, j, k};
+      }
     }
   });
   if (!std::isfinite(div)) div = HUGE_VAL;
@@ -378,6 +412,7 @@ StepReport ProjectionSolver::step_projection() {
     pressure_->set_liquid_fraction(eps_);
     weights_current_ = true;
   }
+  lap(times_.operator_refresh);
   momentum_rhs(ru_, rv_, rw_, eps_old_);
   // Adams-Bashforth 2 (forward Euler on the first step)
   const double a = steps_ == 0 ? 1.0 : 1.5, b = steps_ == 0 ? 0.0 : -0.5;
@@ -388,22 +423,22 @@ StepReport ProjectionSolver::step_projection() {
   // (eps u)* = eps_f^n u^n + dt AB2(R) - dt eps_f^{n+1} grad p^n / rho, stored as
   // u* = (eps u)* / eps_f^{n+1}
   std::array<Field *, 3> prev{&u_prev_, &v_prev_, &w_prev_};
+  const Padded &L = halo_.layout();
   for (int c = 0; c < 3; ++c) {
-    const int di = c == 0, dj = c == 1, dk = c == 2;
-    coupler::for_each_cell(face_box(c), [&](int i, int j, int k) {
-      if (!unknown_face(c, i, j, k)) return;
-      const double e_old = 0.5 * (eps_old_(i, j, k) + eps_old_(i - di, j - dj, k - dk));
-      const double e_new = 0.5 * (eps_(i, j, k) + eps_(i - di, j - dj, k - dk));
-      double &q = (*vel[std::size_t(c)])(i, j, k);
-      (*prev[std::size_t(c)])(i, j, k) = q;
+    const std::size_t cc = std::size_t(c);
+    const std::ptrdiff_t sc = L.stride(c);
+    double *q = vel[cc]->data(), *qp = prev[cc]->data();
+    const double *ra = r[cc]->data(), *rb = r_old[cc]->data();
+    const double *eo = eps_old_.data(), *en = eps_.data(), *pp = p_.data();
+    for (const std::ptrdiff_t o : unknown_faces(c)) {
+      const double e_old = 0.5 * (eo[o] + eo[o - sc]);
+      const double e_new = 0.5 * (en[o] + en[o - sc]);
+      qp[o] = q[o];
       // incremental pressure correction: the old pressure gradient is in the predictor, the
       // projection adds only its change (second-order splitting error instead of first)
-      const double grad_p = (p_(i, j, k) - p_(i - di, j - dj, k - dk)) / h[std::size_t(c)];
-      q = (e_old * q +
-           dt * (a * (*r[std::size_t(c)])(i, j, k) + b * (*r_old[std::size_t(c)])(i, j, k))) /
-              e_new -
-          dt * grad_p / s_.density;
-    });
+      const double grad_p = (pp[o] - pp[o - sc]) / h[cc];
+      q[o] = (e_old * q[o] + dt * (a * ra[o] + b * rb[o])) / e_new - dt * grad_p / s_.density;
+    }
   }
   for (int c = 0; c < 3; ++c) std::swap(*r[std::size_t(c)], *r_old[std::size_t(c)]);
   lap(times_.momentum);
@@ -413,8 +448,11 @@ StepReport ProjectionSolver::step_projection() {
 
   // projection (continuity, seed eq. 3): div(eps_f grad phi) = (div(eps_f u*) + d eps/dt) / dt,
   // u = u* - dt grad(phi), p^{n+1} = p^n + rho phi
-  coupler::for_each_cell(
-      own, [&](int i, int j, int k) { rhs_(i, j, k) = (mass_residual(i, j, k)) / dt; });
+  coupler::for_each_row(own, [&](int j, int k) {
+    const std::ptrdiff_t row = std::ptrdiff_t(L.index(own.lo[0], j, k));
+    double *rhs = rhs_.data();
+    for (std::ptrdiff_t o = row; o < row + own.extent(0); ++o) rhs[o] = mass_residual_at(o) / dt;
+  });
   const SolveReport sr = pressure_->solve(rhs_, phi_);
   lap(times_.pressure);
   rep.pressure_iterations = sr.iterations;
@@ -422,14 +460,15 @@ StepReport ProjectionSolver::step_projection() {
   halo_.exchange({&phi_});
   apply_scalar_boundaries(phi_, s_.boundaries, s_.cells, AtOutlet::zero);
   for (int c = 0; c < 3; ++c) {
-    const int di = c == 0, dj = c == 1, dk = c == 2;
-    coupler::for_each_cell(face_box(c), [&](int i, int j, int k) {
-      if (!unknown_face(c, i, j, k)) return;
-      const double grad = (phi_(i, j, k) - phi_(i - di, j - dj, k - dk)) / h[std::size_t(c)];
-      double &q = (*vel[std::size_t(c)])(i, j, k);
-      q -= dt * grad;
-      change = std::max(change, std::fabs(q - (*prev[std::size_t(c)])(i, j, k)) / dt);
-    });
+    const std::size_t cc = std::size_t(c);
+    const std::ptrdiff_t sc = L.stride(c);
+    double *q = vel[cc]->data();
+    const double *qp = prev[cc]->data(), *ph = phi_.data();
+    for (const std::ptrdiff_t o : unknown_faces(c)) {
+      const double grad = (ph[o] - ph[o - sc]) / h[cc];
+      q[o] -= dt * grad;
+      change = std::max(change, std::fabs(q[o] - qp[o]) / dt);
+    }
   }
   coupler::for_each_cell(own,
                          [&](int i, int j, int k) { p_(i, j, k) += s_.density * phi_(i, j, k); });

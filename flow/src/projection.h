@@ -68,6 +68,9 @@ struct StepReport {
 // Wall seconds spent in each phase of step(), summed over the steps (this rank).
 struct PhaseTimes {
   double momentum = 0, halo = 0, pressure = 0, correction = 0;
+  // the new liquid fraction's halos, and the pressure operator and its preconditioner
+  // refreshed for new weights (liquid fraction, SIMPLE's eps_f^2 / a_P)
+  double operator_refresh = 0;
 };
 
 class ProjectionSolver {
@@ -145,6 +148,13 @@ class ProjectionSolver {
   void move_outlet_faces(bool pack);
   void boundary_fluxes(StepReport &rep) const;
   double mass_residual(int i, int j, int k) const;
+  // the same at storage offset o of an owned cell (the hot loops)
+  double mass_residual_at(std::ptrdiff_t o) const;
+  // storage offsets of this rank's unknown faces of each component (face_box + unknown_face),
+  // built once: the predictor and corrector loop over them
+  const std::vector<std::ptrdiff_t> &unknown_faces(int comp);
+  std::array<std::vector<std::ptrdiff_t>, 3> unknown_faces_;
+  bool unknown_faces_built_ = false;
   void viscosity_and_divergence();
   void refresh_liquid_fraction();
 

@@ -189,7 +189,9 @@ StepReport ProjectionSolver::step_simple() {
       rhs_(i, j, kk) = mass_residual(i, j, kk);
       mass = std::max(mass, std::fabs(rhs_(i, j, kk)));
     });
+    lap(times_.pressure);
     pressure_->set_face_weights({&face_weight_[0], &face_weight_[1], &face_weight_[2]});
+    lap(times_.operator_refresh);
     phi_.fill(0.0);
     const SolveReport sr = pressure_->solve(rhs_, phi_);
     rep.pressure_iterations = sr.iterations;
