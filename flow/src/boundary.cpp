@@ -37,6 +37,9 @@ int onto_face(int t, int n, bool periodic) {
 // only when both are outlet cells).
 BoundarySpot spot_at(const Boundaries &bc, int d, int side, int comp, const std::array<int, 3> &idx,
                      const std::array<int, 3> &cells) {
+  const Boundary &face = bc.face[std::size_t(d)][std::size_t(side)];
+  if (face.patches.empty())  // one type over the whole face (what the lookup below returns)
+    return {face.type, face.type == BoundaryType::outlet ? face.pressure : 0.0};
   const int a = d == 0 ? 1 : 0, b = d == 2 ? 1 : 2;  // the face's axes, ascending
   auto cell = [&](int ta, int tb) {
     return bc.at(d, side, onto_face(ta, cells[std::size_t(a)], bc.periodic(a)),
@@ -166,17 +169,19 @@ void apply_velocity_boundaries(Field &u, Field &v, Field &w, const Boundaries &b
 void apply_scalar_boundaries(Field &s, const Boundaries &bc, const std::array<int, 3> &cells,
                              AtOutlet outlet) {
   const Padded &p = s.layout();
+  double *data = s.data();
   for (int d = 0; d < 3; ++d) {
     if (bc.periodic(d)) continue;
     const int n = cells[std::size_t(d)];
+    const std::ptrdiff_t sd = p.stride(d);
     for (int side = 0; side < 2; ++side) {
       const bool open = outlet != AtOutlet::zero_gradient && bc.has_outlet(d, side);
       for_each_ghost_plane(p, d, side, n, [&](std::array<int, 3> idx, int m) {
-        std::array<int, 3> src = idx;
-        src[std::size_t(d)] = side == 0 ? m : n - 1 - m;
-        if (src[std::size_t(d)] < p.box.lo[d] || src[std::size_t(d)] >= p.box.hi[d]) return;
-        const double inner = s(src[0], src[1], src[2]);
-        double &g = s(idx[0], idx[1], idx[2]);
+        const int src = side == 0 ? m : n - 1 - m;  // the mirrored cell along d
+        if (src < p.box.lo[d] || src >= p.box.hi[d]) return;
+        const std::ptrdiff_t o = std::ptrdiff_t(p.index(idx[0], idx[1], idx[2]));
+        const double inner = data[o + (src - idx[std::size_t(d)]) * sd];
+        double &g = data[o];
         g = inner;
         if (!open) return;
         const BoundarySpot at = spot_at(bc, d, side, d, idx, cells);
