@@ -7,7 +7,9 @@
 # second, both collision frequencies over Enskog's, and the ratio of simulated time per wall
 # second (DSMC over soft spheres).
 # Usage: bench/dsmc.sh [n] [ranks...]        e.g. bench/dsmc.sh 46 1 2   (46^3 = 97 336)
-#   env: FDT (default 0.1), MEASURE (default 2), PHIS (default "0.1 0.3")
+#   env: FDT (default 0.1), MEASURE (default 2), PHIS (default "0.1 0.3"), SKIN (the Verlet
+#   shell in diameters, default 1); DTB=5e-5 runs DSMC at that bubble step (the seed's Table 6)
+#   for STEPS steps (default 500) instead of f dt = FDT over MEASURE collision times
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/build.sh" >/dev/null 2>&1
@@ -18,20 +20,28 @@ ranks=("$@")
 fdt="${FDT:-0.1}"
 measure="${MEASURE:-2}"
 phis="${PHIS:-0.1 0.3}"
+skin="${SKIN:-1}"
+dtb="${DTB:-0}"
 lmp="$(cat "$root/build/lammps-executable")"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cd "$work"
 N=$((n * n * n))
-echo "bench/dsmc.sh: $N bubbles, f dt = $fdt for DSMC, $measure collision times measured; $(nproc) cores"
+if [ "$dtb" != 0 ]; then
+  echo "bench/dsmc.sh: $N bubbles, DSMC bubble step $dtb s for ${STEPS:-500} steps, skin $skin d; soft spheres over $measure collision times; $(nproc) cores"
+else
+  echo "bench/dsmc.sh: $N bubbles, f dt = $fdt for DSMC, skin $skin d, $measure collision times measured; $(nproc) cores"
+fi
 printf "%-5s %5s | %9s %7s %10s %10s | %9s %7s %10s %10s | %8s\n" phi ranks "DSMC dt" "f/fE" "us/b/step" "sim s/s" \
   "soft dt" "f/fE" "us/p/step" "sim s/s" "speed-up"
 for phi in $phis; do
   for p in "${ranks[@]}"; do
     steps=$(python3 -c "import math; print(max(10, int(math.ceil($measure / $fdt))))")
+    [ "$dtb" = 0 ] || steps="${STEPS:-500}"
     out=$(mpirun --oversubscribe -np "$p" "$lmp" -in "$root/cases/kinetic-box/in.kinetic-box" -log none \
-      -var plugin "$root/build/bubblyplugin.so" -var N "$N" -var phi "$phi" -var fdt "$fdt" -var steps "$steps")
+      -var plugin "$root/build/bubblyplugin.so" -var N "$N" -var phi "$phi" -var fdt "$fdt" -var steps "$steps" \
+      -var skin "$skin" -var dtb "$dtb")
     read -r d_wall d_steps d_atoms < <(echo "$out" | awk '/^Loop time of/ {print $4, $9, $12}')
     d_dt=$(echo "$out" | awk '/^kinetic-box: phi/ {print $NF}')
     d_ratio=$(echo "$out" | sed -n 's/.*kinetic-box result: .* ratio \([^ ]*\) .*/\1/p')

@@ -129,13 +129,13 @@ void FixDSMCBubble::end_of_step() {
     if (boundary_momentum_) find_owners();
   }
   scopes_step_ = update->ntimestep;
-  count_substeps();
+  int mine = count_substeps(), rounds = 1;
   if (tau_liquid_ > 0) find_nearest();
-  int mine = 1, rounds = 1;
-  for (const auto &sc : scopes_) mine = std::max(mine, sc.substeps);
   MPI_Allreduce(&mine, &rounds, 1, MPI_INT, MPI_MAX, world);
   max_substeps_met_ = std::max(max_substeps_met_, double(rounds));
   for (int round = 0; round < rounds; ++round) {
+    // collisions of the earlier rounds may have sped bubbles up
+    fastest_ = round == 0 ? fastest_ : fastest_speed();
     propose(round, rounds);
     resolve();
   }
@@ -201,59 +201,60 @@ double FixDSMCBubble::scope_volume(const double *xi, double radius) const {
 }
 
 void FixDSMCBubble::build_scopes() {
-  NeighList *list = pair_->scope_list();
-  const double rs = pair_->scope(), rs2 = rs * rs;
   double **x = atom->x;
   const double *radius = atom->radius;
-  const int *mask = atom->mask;
-  const tagint *tag = atom->tag;
   scopes_.clear();
   scope_partners_.clear();
   scope_weights_.clear();
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    if (!(mask[i] & groupbit)) continue;
+  pair_->bin_atoms(groupbit);
+  for (int b = 0; b < pair_->binned_count(); b++) {
+    const int i = pair_->binned_index(b);
+    if (i >= atom->nlocal) continue;
     // in id order: the draws then pick the same partner on any rank layout, and the fraction
     // is summed in the same order
-    candidates_.clear();
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
-      if (dx * dx + dy * dy + dz * dz >= rs2 || !(mask[j] & groupbit) || tag[j] == tag[i]) continue;
-      candidates_.emplace_back(tag[j], j);
-    }
+    pair_->scope_of(i, candidates_);
     if (candidates_.empty()) continue;
-    std::sort(candidates_.begin(), candidates_.end());
-    Scope sc{i, int(scope_partners_.size()), 0, scope_volume(x[i], radius[i]), 0, 0, 0, 0, 1, 0};
-    const double vs = sc.volume;
+    Scope sc{i, int(scope_partners_.size()), 0, 1, 0, 0, 0};
+    // V_s, less the parts beyond non-periodic box faces
+    const double vs = scope_volume(x[i], radius[i]);
     // scope fraction and Sauter mean diameter <d^3>/<d^2> (of i and its scope)
     double solid = 0, d2 = 4.0 * radius[i] * radius[i],
            d3 = 8.0 * radius[i] * radius[i] * radius[i];
-    for (const auto &c : candidates_) {
-      const double r = radius[c.second];
+    for (const uint64_t key : candidates_) {
+      const int j = int(uint32_t(key));
+      const double r = radius[j];
       solid += 4.0 / 3.0 * M_PI * r * r * r;
       d2 += 4.0 * r * r;
       d3 += 8.0 * r * r * r;
-      scope_partners_.push_back(c.second);
+      scope_partners_.push_back(j);
     }
     sc.end = int(scope_partners_.size());
-    sc.phi = solid / vs;
-    sc.sauter = d3 / d2;
-    sc.g_mono = bubbly::dsmc::g0_ma_ahmadi(sc.phi);
+    const double phi = solid / vs, sauter = d3 / d2;
+    const double g_mono = bubbly::dsmc::g0_ma_ahmadi(phi);
     for (int k = sc.begin; k < sc.end; ++k) {
       const int j = scope_partners_[std::size_t(k)];
       const double dij = radius[i] + radius[j];
       const double gij =
-          bubbly::dsmc::g0_santos(sc.g_mono, sc.phi, 2.0 * radius[i], 2.0 * radius[j], sc.sauter);
+          bubbly::dsmc::g0_santos(g_mono, phi, 2.0 * radius[i], 2.0 * radius[j], sauter);
       scope_weights_.push_back(M_PI * dij * dij * gij / vs);
       sc.weight += scope_weights_.back();
+      sc.weight_max = std::max(sc.weight_max, scope_weights_.back());
     }
     scopes_.push_back(sc);
   }
 }
 
-void FixDSMCBubble::count_substeps() {
+double FixDSMCBubble::fastest_speed() const {
+  // of every local and ghost bubble: a bound of |v_i - v_j| for the proposals of a round
+  double **v = atom->v;
+  double vmax2 = 0;
+  const int nall = atom->nlocal + atom->nghost;
+  for (int q = 0; q < nall; ++q)
+    vmax2 = std::max(vmax2, v[q][0] * v[q][0] + v[q][1] * v[q][1] + v[q][2] * v[q][2]);
+  return std::sqrt(vmax2);
+}
+
+int FixDSMCBubble::count_substeps() {
   // n_i = ceil(f_i dt / local_step) from an upper bound of the collision frequency (Algorithm
   // 3.1 line 4), f_i = sum_j w_j |v_i - v_j| <= sqrt(W sum_j w_j |v_i - v_j|^2) (Cauchy-Schwarz,
   // w_j = pi d_ij^2 g_ij / V_s, W = sum w_j), which needs sums, not a root per partner: it
@@ -262,11 +263,9 @@ void FixDSMCBubble::count_substeps() {
   const double dt = update->dt;
   // a cheaper bound first, |v_i - v_j| <= |v_i| + max_j |v_j|, which settles n_i = 1 for most
   // bubbles of a dilute or slow system without visiting the partners
-  double vmax2 = 0;
-  const int nall = atom->nlocal + atom->nghost;
-  for (int q = 0; q < nall; ++q)
-    vmax2 = std::max(vmax2, v[q][0] * v[q][0] + v[q][1] * v[q][1] + v[q][2] * v[q][2]);
-  const double vmax = std::sqrt(vmax2);
+  const double vmax = fastest_speed();
+  fastest_ = vmax;
+  int most = 1;
   for (auto &sc : scopes_) {
     const int i = sc.i;
     const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
@@ -291,7 +290,9 @@ void FixDSMCBubble::count_substeps() {
     const double n = std::ceil(f * dt / local_step_);
     sc.substeps = std::max(1, int(std::min(n, double(max_substeps_))));
     sc.dt_sub = dt / sc.substeps;
+    most = std::max(most, sc.substeps);
   }
+  return most;
 }
 
 void FixDSMCBubble::find_nearest() {
@@ -340,18 +341,29 @@ void FixDSMCBubble::propose(int round, int rounds) {
     const r123::Philox4x32::key_type key = {{seed_, uint32_t(tag[i])}};
     const uint32_t lo = uint32_t(step), hi = uint32_t(uint64_t(step) >> 32);
     const auto r = rng({{lo, hi, uint32_t(2 * round), 0}}, key);
-    const std::size_t pick = std::size_t(sc.begin + int(u01(r.v[0]) * double(nscope)));
-    const int j = scope_partners_[pick];
-    const double g[3] = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
-    const double g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-    if (g2 <= 0) continue;
     // P_ij = N_s / V_s (pi d_ij^2 / 2) |g| g_ij dt_i with g_ij of Ma-Ahmadi (eq. 10) for one
     // size and Santos et al. (eq. 11) across sizes, folded into the partner's weight; compared
-    // squared, so that the root is taken only for a collision
-    const double pscale = 0.5 * double(nscope) * scope_weights_[pick] * sc.dt_sub;
-    const double p2 = pscale * pscale * g2, u = u01(r.v[1]);
-    max_probability2_ = std::max(max_probability2_, p2);
-    if (u * u >= p2) {
+    // squared, so that the root is taken only for a collision. Most draws are rejected by the
+    // bound |g| <= |v_i| + max |v_j| before the partner is looked at; the bound never rejects
+    // a draw the exact test would accept, nor hides a new largest P_ij
+    const double pfactor = 0.5 * double(nscope) * sc.dt_sub;
+    const double u = u01(r.v[1]);
+    const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    const double bound = pfactor * sc.weight_max * (speed + fastest_) * (1 + 1e-12);
+    bool accepted = false;
+    int j = -1;
+    double g[3] = {0, 0, 0}, g2 = 0;
+    if (u < bound || bound * bound > max_probability2_) {
+      const std::size_t pick = std::size_t(sc.begin + int(u01(r.v[0]) * double(nscope)));
+      j = scope_partners_[pick];
+      for (int d = 0; d < 3; ++d) g[d] = v[i][d] - v[j][d];
+      g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+      const double pscale = pfactor * scope_weights_[pick];
+      const double p2 = pscale * pscale * g2;
+      max_probability2_ = std::max(max_probability2_, p2);
+      accepted = g2 > 0 && u * u < p2;
+    }
+    if (!accepted) {
       // Algorithm 3.1 lines 13-14: the nearest neighbour, if it overlaps and approaches, along
       // the line of centres; through the same conflict resolution as the random partners
       if (nearest_.empty() || nearest_[s] < 0) continue;
@@ -398,23 +410,31 @@ void FixDSMCBubble::resolve() {
   const int nall = atom->nlocal + atom->nghost;
   // passes until every accepted proposal has collided or stopped approaching; the global
   // maximum priority always wins, so each pass makes progress
+  // best_ holds -1 and impulse_ 0 for every atom between passes, so that a pass resets only
+  // what it touched; both are indexed by local and ghost atoms
+  if (best_.size() != std::size_t(nall)) best_.assign(std::size_t(nall), -1.0);
+  if (impulse_.size() != std::size_t(4 * nall)) impulse_.assign(std::size_t(4 * nall), 0.0);
   for (int pass = 0;; ++pass) {
-    long long mine = (long long)proposals_.size(), all = 0;
-    MPI_Allreduce(&mine, &all, 1, MPI_LONG_LONG, MPI_SUM, world);
-    if (all == 0) return;
-    if (pass > 0) deferred_ += double(mine);
+    // the proposals, and those with a ghost partner: without any of these on any rank, the
+    // conflicts are all local and the priorities and impulses need no communication
+    long long mine[2] = {(long long)proposals_.size(), 0}, all[2] = {0, 0};
+    for (const auto &p : proposals_) mine[1] += p.j >= atom->nlocal;
+    MPI_Allreduce(mine, all, 2, MPI_LONG_LONG, MPI_SUM, world);
+    if (all[0] == 0) return;
+    const bool across = all[1] > 0;
+    if (pass > 0) deferred_ += double(mine[0]);
     // (2) priorities: each bubble learns the best proposal that touches it, wherever made
-    best_.assign(std::size_t(nall), -1.0);
     for (const auto &p : proposals_) {
       best_[std::size_t(p.i)] = std::max(best_[std::size_t(p.i)], p.prio);
       best_[std::size_t(p.j)] = std::max(best_[std::size_t(p.j)], p.prio);
     }
-    exchange_ = Exchange::priority;
-    comm->reverse_comm_fix(this, 1);
-    comm->forward_comm_fix(this, 1);
+    if (across) {
+      exchange_ = Exchange::priority;
+      comm->reverse_comm_fix(this, 1);
+      comm->forward_comm_fix(this, 1);
+    }
 
     // (3) the winners collide; a ghost partner's velocity change goes to its owner
-    impulse_.assign(std::size_t(4 * nall), 0.0);
     pending_.clear();
     for (const auto &p : proposals_) {
       if (best_[std::size_t(p.i)] != p.prio || best_[std::size_t(p.j)] != p.prio) {
@@ -453,18 +473,27 @@ void FixDSMCBubble::resolve() {
       if (p.nearest) nearest_collisions_ += 1;
       pair_collisions_[std::size_t(pair_index(type[p.i], type[p.j]))] += 1;
     }
-    exchange_ = Exchange::impulse;
-    comm->reverse_comm_fix(this, 4);
-    for (int q = 0; q < atom->nlocal; q++) {
-      const double *dv = &impulse_[std::size_t(4 * q)];
-      for (int d = 0; d < 3; ++d) v[q][d] += dv[d];
-      // at most one collision per bubble and pass, so the rank tag is that of its partner
-      if (boundary_momentum_ && dv[3] > 0) {
-        const auto a = std::size_t(dv[3]) - 1;
-        for (int d = 0; d < 3; ++d)
-          boundary_momentum_sum_[3 * a + std::size_t(d)] += rmass[q] * dv[d];
-        boundary_collisions_[a] += 1;
+    if (across) {
+      exchange_ = Exchange::impulse;
+      comm->reverse_comm_fix(this, 4);
+      for (int q = 0; q < atom->nlocal; q++) {
+        double *dv = &impulse_[std::size_t(4 * q)];
+        for (int d = 0; d < 3; ++d) v[q][d] += dv[d];
+        // at most one collision per bubble and pass, so the rank tag is that of its partner
+        if (boundary_momentum_ && dv[3] > 0) {
+          const auto a = std::size_t(dv[3]) - 1;
+          for (int d = 0; d < 3; ++d)
+            boundary_momentum_sum_[3 * a + std::size_t(d)] += rmass[q] * dv[d];
+          boundary_collisions_[a] += 1;
+        }
+        for (int d = 0; d < 4; ++d) dv[d] = 0;
       }
+      // ghosts may have passed impulses on (several swaps): all of them are reset
+      std::fill(impulse_.begin() + 4 * std::ptrdiff_t(atom->nlocal), impulse_.end(), 0.0);
+      // the communication set priorities of atoms no proposal here names
+      std::fill(best_.begin(), best_.end(), -1.0);
+    } else {
+      for (const auto &p : proposals_) best_[std::size_t(p.i)] = best_[std::size_t(p.j)] = -1.0;
     }
     // ghosts take the new velocities for the next pass or round
     exchange_ = Exchange::velocity;

@@ -15,6 +15,7 @@ FixStyle(dsmc/bubble,FixDSMCBubble);
 #ifndef LMP_FIX_DSMC_BUBBLE_H
 #define LMP_FIX_DSMC_BUBBLE_H
 
+#include <cstdint>
 #include <vector>
 
 #include "fix.h"
@@ -68,23 +69,24 @@ class FixDSMCBubble : public Fix {
   void find_nearest();
 
   // the searching scope of every local bubble of the group, in id order (CSR), fixed over a step
+  // (what a step reads, kept small: the scopes are swept three times per step)
   struct Scope {
-    int i;               // local index
-    int begin, end;      // range in scope_partners_
-    double volume;       // V_s, less the parts beyond non-periodic box faces
-    double phi, sauter;  // scope volume fraction and Sauter mean diameter
-    double g_mono;       // Ma-Ahmadi g0 at phi
-    double weight;       // sum of the partners' weights pi d_ij^2 g_ij / V_s
-    int substeps;        // n_i = ceil(f_i dt / local_step)
-    double dt_sub;       // dt / n_i
+    int i;              // local index
+    int begin, end;     // range in scope_partners_
+    int substeps;       // n_i = ceil(f_i dt / local_step)
+    double weight;      // sum of the partners' weights pi d_ij^2 g_ij / V_s
+    double weight_max;  // the largest of them
+    double dt_sub;      // dt / n_i
   };
   std::vector<Scope> scopes_;
   bigint scopes_step_ = -1;  // last step the scopes were used (-1: never built)
   std::vector<int> scope_partners_;
-  std::vector<double> scope_weights_;               // pi d_ij^2 g_ij / V_s of each partner
-  std::vector<std::pair<tagint, int>> candidates_;  // (id, local index) while sorting
+  std::vector<double> scope_weights_;  // pi d_ij^2 g_ij / V_s of each partner
+  std::vector<uint64_t> candidates_;   // id << 32 | local index, in id order
   void build_scopes();
-  void count_substeps();
+  int count_substeps();  // returns the largest n_i of this rank
+  double fastest_speed() const;
+  double fastest_ = 0;  // the largest bubble speed at the start of the round
   double scope_volume(const double *xi, double radius) const;
   void propose(int round, int rounds);
   void resolve();

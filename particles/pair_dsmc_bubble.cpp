@@ -1,12 +1,13 @@
 // pair style dsmc/bubble: see doc/pair_dsmc_bubble.md.
 #include "pair_dsmc_bubble.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "atom.h"
 #include "error.h"
 #include "force.h"
 #include "memory.h"
-#include "neigh_request.h"
-#include "neighbor.h"
 #include "utils.h"
 
 using namespace LAMMPS_NS;
@@ -85,9 +86,9 @@ void PairDSMCBubble::init_style() {
     error->all(FLERR, fmt::format("Pair dsmc/bubble: the searching scope Rs = {} is below the "
                                   "largest bubble diameter {}; use Rs >= a few diameters",
                                   cut_global, 2.0 * rmax_all));
-  const int irequest = neighbor->request(this, instance_me);
-  neighbor->requests[irequest]->half = 0;
-  neighbor->requests[irequest]->full = 1;
+  // no LAMMPS neighbour list: the scopes need only the bubbles within Rs (the neighbor skin
+  // still sets the ghost cut-off and the reneighbouring), found on bins of their own, which
+  // visits about a third of the pairs a list of radius Rs + skin would hold
 }
 
 double PairDSMCBubble::init_one(int i, int j) {
@@ -98,4 +99,118 @@ double PairDSMCBubble::init_one(int i, int j) {
   }
   e_[j][i] = e_[i][j];
   return cut_global;
+}
+
+void PairDSMCBubble::bin_atoms(int groupbit) {
+  // cells of at least Rs / 2, stretched to fill the bounding box of the binned atoms; coarser
+  // when the box is so dilute that the cells would outnumber the atoms by far
+  static_assert(sizeof(tagint) <= 4, "scope keys hold the id in 32 bits (LAMMPS_SMALLBIG)");
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  const int nall = atom->nlocal + atom->nghost;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  int nbinned = 0;
+  for (int q = 0; q < nall; ++q) {
+    if (!(mask[q] & groupbit)) continue;
+    ++nbinned;
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], x[q][d]);
+      hi[d] = std::max(hi[d], x[q][d]);
+    }
+  }
+  double target = 0.5 * cut_global;
+  if (nbinned > 0) {
+    double volume = 1;
+    for (int d = 0; d < 3; ++d) volume *= std::max(hi[d] - lo[d], target);
+    // at most about 8 cells per atom (plus a margin for tiny systems)
+    const double cells = volume / (target * target * target);
+    const double limit = 8.0 * nbinned + 4096.0;
+    if (cells > limit) target *= std::cbrt(cells / limit);
+  } else {
+    for (int d = 0; d < 3; ++d) lo[d] = hi[d] = 0;
+  }
+  long long total = 1;
+  for (int d = 0; d < 3; ++d) {
+    const double extent = hi[d] - lo[d];
+    nbins_[d] = std::max(1, int(extent / target));
+    bin_lo_[d] = lo[d];
+    bin_size_[d] = extent > 0 ? extent / nbins_[d] : target;
+    if (bin_size_[d] < target) bin_size_[d] = target;  // rounding: never below Rs / 2
+    reach_[d] = int(std::ceil(cut_global / bin_size_[d]));
+    total *= nbins_[d];
+  }
+  // the rows of cells (dy, dz) and their reach in x whose nearest points can lie within Rs of
+  // a point of the centre cell: the gap along d between cells k apart is (|k| - 1) h_d
+  auto gap = [&](int d, int k) { return std::max(0, std::abs(k) - 1) * bin_size_[d]; };
+  // (with a margin: an atom on a cell face may be binned to either side by rounding)
+  const double rs2 = cut_global * cut_global * (1 + 1e-9);
+  stencil_rows_.clear();
+  for (int dz = -reach_[2]; dz <= reach_[2]; ++dz)
+    for (int dy = -reach_[1]; dy <= reach_[1]; ++dy) {
+      const double g2 = gap(1, dy) * gap(1, dy) + gap(2, dz) * gap(2, dz);
+      if (g2 >= rs2) continue;
+      int rx = 0;
+      while (rx < reach_[0] && g2 + gap(0, rx + 1) * gap(0, rx + 1) < rs2) ++rx;
+      stencil_rows_.push_back(StencilRow{dy, dz, rx});
+    }
+  atom_bin_.resize(std::size_t(nall));
+  bin_start_.assign(std::size_t(total + 1), 0);
+  for (int q = 0; q < nall; ++q) {
+    if (!(mask[q] & groupbit)) {
+      atom_bin_[std::size_t(q)] = -1;
+      continue;
+    }
+    int b[3];
+    for (int d = 0; d < 3; ++d)
+      b[d] = std::min(nbins_[d] - 1, std::max(0, int((x[q][d] - bin_lo_[d]) / bin_size_[d])));
+    const int cell = (b[2] * nbins_[1] + b[1]) * nbins_[0] + b[0];
+    atom_bin_[std::size_t(q)] = cell;
+    ++bin_start_[std::size_t(cell) + 1];
+  }
+  for (long long c = 0; c < total; ++c)
+    bin_start_[std::size_t(c + 1)] += bin_start_[std::size_t(c)];
+  binned_.resize(std::size_t(nbinned));
+  std::vector<int> fill(bin_start_.begin(), bin_start_.end() - 1);
+  for (int q = 0; q < nall; ++q) {
+    const int cell = atom_bin_[std::size_t(q)];
+    if (cell < 0) continue;
+    const auto k = std::size_t(fill[std::size_t(cell)]++);
+    for (int d = 0; d < 3; ++d) binned_[k].x[d] = x[q][d];
+    binned_[k].key = uint64_t(uint32_t(atom->tag[q])) << 32 | uint32_t(q);
+  }
+}
+
+void PairDSMCBubble::scope_of(int i, std::vector<uint64_t> &keys) const {
+  // the stencil rows of i's cell: for each (y, z) row, one contiguous range of binned atoms
+  const double *xi = atom->x[i];
+  const tagint ti = atom->tag[i];
+  const double rs2 = cut_global * cut_global;
+  int b[3];
+  for (int d = 0; d < 3; ++d)
+    b[d] = std::min(nbins_[d] - 1, std::max(0, int((xi[d] - bin_lo_[d]) / bin_size_[d])));
+  const int x0 = std::max(0, b[0] - reach_[0]), x1 = std::min(nbins_[0] - 1, b[0] + reach_[0]);
+  std::size_t n = 0;
+  const BinnedAtom *binned = binned_.data();
+  const uint64_t own = uint64_t(uint32_t(ti)) << 32;
+  const int *start = bin_start_.data();
+  const double xi0 = xi[0], xi1 = xi[1], xi2 = xi[2];
+  for (const auto &r : stencil_rows_) {
+    const int cy = b[1] + r.dy, cz = b[2] + r.dz;
+    if (cy < 0 || cy >= nbins_[1] || cz < 0 || cz >= nbins_[2]) continue;
+    const int row = (cz * nbins_[1] + cy) * nbins_[0];
+    const int k0 = start[row + std::max(x0, b[0] - r.reach_x)];
+    const int k1 = start[row + std::min(x1, b[0] + r.reach_x) + 1];
+    if (keys.size() < n + std::size_t(k1 - k0)) keys.resize(2 * (n + std::size_t(k1 - k0)));
+    uint64_t *out = keys.data();
+    for (int k = k0; k < k1; ++k) {
+      const BinnedAtom &a = binned[k];
+      // the same arithmetic as a list of pairs would use, so the same pairs at the edge;
+      // written without a branch, as about half the candidates are out of reach
+      const double dx = a.x[0] - xi0, dy = a.x[1] - xi1, dz = a.x[2] - xi2;
+      out[n] = a.key;
+      n += std::size_t((dx * dx + dy * dy + dz * dz < rs2) & ((a.key >> 32) != (own >> 32)));
+    }
+  }
+  keys.resize(n);
+  std::sort(keys.begin(), keys.end());
 }

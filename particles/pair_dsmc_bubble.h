@@ -1,8 +1,8 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   bubbly: pair style dsmc/bubble -- owns the searching-scope neighbour list of the DSMC
-   collision algorithm (seed §3.3, Algorithm 3.1 lines 19-23: the list is rebuilt only when a
-   bubble has moved more than the Verlet shell, LAMMPS's neighbor skin) and the per type-pair
-   collision parameters. It computes no forces.
+   bubbly: pair style dsmc/bubble -- owns the searching scopes of the DSMC collision algorithm
+   (seed §3.3, Algorithm 3.1 lines 19-23: they are rebuilt only when LAMMPS reneighbours, i.e.
+   once a bubble has moved more than half the Verlet shell, the neighbor skin) and the per
+   type-pair collision parameters. It computes no forces.
 ------------------------------------------------------------------------- */
 #ifdef PAIR_CLASS
 // clang-format off
@@ -12,6 +12,9 @@ PairStyle(dsmc/bubble,PairDSMCBubble);
 
 #ifndef LMP_PAIR_DSMC_BUBBLE_H
 #define LMP_PAIR_DSMC_BUBBLE_H
+
+#include <cstdint>
+#include <vector>
 
 #include "pair.h"
 
@@ -29,14 +32,37 @@ class PairDSMCBubble : public Pair {
 
   double scope() const { return cut_global; }  // searching-scope radius R_s, m
   double restitution(int i, int j) const { return e_[i][j]; }
-  class NeighList *scope_list() const {
-    return list;
-  }
+
+  // Bins the local and ghost atoms of a group (counting sort on cells of at least Rs / 2) for
+  // scope_of(); call after every reneighbouring, while the atom indices stay valid.
+  void bin_atoms(int groupbit);
+  // The partners of local atom i within Rs (not i itself, nor its periodic images), as keys
+  // id << 32 | index sorted ascending, i.e. in id order, whatever the rank layout.
+  void scope_of(int i, std::vector<uint64_t> &keys) const;
+  // the local and ghost atoms binned, in bin order: visiting the scopes in this order keeps
+  // the cells they read in cache
+  int binned_count() const { return int(binned_.size()); }
+  int binned_index(int k) const { return int(uint32_t(binned_[std::size_t(k)].key)); }
 
  private:
   void allocate();
   double cut_global = 0;
   double **e_ = nullptr;
+
+  // the bins of bin_atoms(): x fastest, so that the cells of one row are one range of atoms
+  double bin_lo_[3] = {0, 0, 0}, bin_size_[3] = {1, 1, 1};
+  int nbins_[3] = {1, 1, 1}, reach_[3] = {1, 1, 1};
+  std::vector<int> bin_start_;  // first binned atom of each cell, and the total at the end
+  struct BinnedAtom {
+    double x[3];
+    uint64_t key;  // id << 32 | local or ghost index
+  };
+  std::vector<BinnedAtom> binned_;  // in bin order
+  std::vector<int> atom_bin_;       // scratch: the cell of each atom (-1: not in the group)
+  struct StencilRow {
+    int dy, dz, reach_x;  // a row of cells dy, dz away, and how far along x it is in reach
+  };
+  std::vector<StencilRow> stencil_rows_;
 };
 
 }  // namespace LAMMPS_NS
