@@ -103,6 +103,9 @@ endfunction()
 bubbly_flow_check(flow_cavity_re100_ghia "regression" cavity --re 100 --cells 32 --tolerance 0.02)
 bubbly_flow_check(flow_cavity_re1000_ghia "regression" cavity --re 1000 --cells 64 --tolerance 0.03)
 bubbly_flow_check(flow_taylor_green_order "regression" taylor-green --cells 16 32 64 --min-order 1.8)
+# the Vreman model's dissipation in a Taylor-Green vortex against its analytic integral (deviation
+# 3.2% / 0.89% / 0.27% on 16^2 / 32^2 / 64^2: second order)
+bubbly_flow_check(flow_vreman_dissipation "regression" vreman --cells 32 --cs 0.5 --tolerance 0.02)
 # the multigrid preconditioner does the same arithmetic on any layout: the same CG iterations
 bubbly_flow_check(flow_rank_independence "mpi;regression" ranks --ranks 1 2 3 4 5 7 --tolerance 1e-6
                   --max-iteration-spread 1)
@@ -128,18 +131,33 @@ bubbly_flow_check(flow_taylor_green_order_simple "regression;simple" ${simple_sc
                   --set solver.simple_tolerance=1e-7 taylor-green --cells 16 32 64 --dt 0.01 --min-order 1.8)
 bubbly_flow_check(flow_rank_independence_simple "mpi;regression;simple" ${simple_scheme}
                   --set solver.simple_tolerance=1e-9 --set solver.momentum_tolerance=1e-12
-                  ranks --ranks 1 3 --steps 20 --tolerance 1e-6)
+                  ranks --ranks 1 2 3 4 5 7 --steps 20 --tolerance 1e-6)
 bubbly_flow_check(flow_channel_poiseuille_simple "regression;simple" ${simple_scheme}
                   channel --cells 8 16 --tolerance 0.01 --dt-factor 10)
+# the momentum equations by GMRES instead of BiCGStab
+bubbly_flow_check(flow_channel_poiseuille_simple_gmres "regression;simple" ${simple_scheme}
+                  --set "solver.momentum_solver=\"gmres\"" channel --cells 8 16 --tolerance 0.01
+                  --dt-factor 10)
 bubbly_flow_check(flow_outlet_patch_mass_simple "mpi;regression;simple" ${simple_scheme}
                   outlet-patch --ranks 1 3 --steps 20 --tolerance 1e-8 --imbalance 1e-10)
 bubbly_flow_check(flow_restart_simple "mpi;regression;simple" ${simple_scheme} restart --ranks 1 2)
+# continuity holds to the outer-iteration tolerance: the porosity step keeps eps_l u to 1e-10
+# once the outer iterations are converged to 1e-11 (4e-7 at the default 1e-6)
+bubbly_flow_check(flow_variable_liquid_fraction_simple "mpi;regression;simple" ${simple_scheme}
+                  --set solver.simple_tolerance=1e-11 porosity --ranks 1 3)
 # a run that blows up stops at once, naming the step, the CFL and the cell; the AB2 bound
 bubbly_cli_test(flow_cli_diverged
                 "the flow diverged at step [0-9]+ .*CFL [0-9.]+ at cell \\([0-9]+, [0-9]+, 0\\) exceeds"
                 ${PROJECT_SOURCE_DIR}/cases/cavity/case.toml --set "grid.cells=[32,32,1]"
                 --set "domain.hi=[1.0,1.0,0.03125]" --set "boundary.y_hi_velocity=[50.0,0.0,0.0]"
                 --set "output.directory=\"diverged\"")
+# the same blow-up with the CFL guard out of the way: the NaN reaches the pressure CG, and the
+# run still ends with the step and the cell, not a Trilinos exception
+bubbly_cli_test(flow_cli_diverged_nonfinite
+                "the flow diverged at step [0-9]+ .*a non-finite velocity, CFL inf at cell \\([0-9]+, [0-9]+, 0\\)"
+                ${PROJECT_SOURCE_DIR}/cases/cavity/case.toml --set "grid.cells=[32,32,1]"
+                --set "domain.hi=[1.0,1.0,0.03125]" --set "boundary.y_hi_velocity=[50.0,0.0,0.0]"
+                --set "solver.max_cfl=1e300" --set "output.directory=\"diverged_nonfinite\"")
 bubbly_cli_test(flow_cli_ab2_dt "stable for dt \\(nu sum 4/h\\^2 \\+ U sum 2/h\\) <= 1"
                 --check ${PROJECT_SOURCE_DIR}/cases/cavity/case.toml --set "grid.cells=[32,32,1]"
                 --set "domain.hi=[1.0,1.0,0.03125]" --set "initial.type=\"uniform\""

@@ -1,5 +1,7 @@
 #include "linear_system.h"
 
+#include <limits>
+
 #include <BelosSolverFactory.hpp>
 #include <BelosTpetraAdapter.hpp>
 #include <Teuchos_DefaultMpiComm.hpp>
@@ -122,10 +124,18 @@ SolveReport SparseSystem::solve(const std::vector<double> &b, std::vector<double
   }
   m.problem->setProblem(m.x, m.b);
   m.solver->setProblem(m.problem);
-  const Belos::ReturnType r = m.solver->solve();
   SolveReport rep;
+  Belos::ReturnType r = Belos::Unconverged;
+  try {
+    r = m.solver->solve();
+    rep.residual = m.solver->achievedTol();
+  } catch (const std::exception &) {
+    // a NaN residual (a diverged step, on every rank): NaN velocities, which the step's
+    // finiteness check reports with the step and the cell
+    m.x->putScalar(std::numeric_limits<double>::quiet_NaN());
+    rep.residual = std::numeric_limits<double>::quiet_NaN();
+  }
   rep.iterations = m.solver->getNumIters();
-  rep.residual = m.solver->achievedTol();
   rep.converged = r == Belos::Converged;
   auto xv = m.x->getData(0);
   for (LO q = 0; q < m.rows; ++q) x[std::size_t(q)] = xv[q];

@@ -1,5 +1,7 @@
 #include "pressure_solver.h"
 
+#include <limits>
+
 #include <BelosSolverFactory.hpp>
 #include <BelosTpetraAdapter.hpp>
 #include <MueLu_CreateTpetraPreconditioner.hpp>
@@ -304,10 +306,19 @@ SolveReport PressureSolver::solve(const Field &rhs, Field &phi) {
   m.remove_mean(*m.b);
   m.problem->setProblem(m.x, m.b);
   m.solver->setProblem(m.problem);
-  const Belos::ReturnType r = m.solver->solve();
   SolveReport rep;
+  Belos::ReturnType r = Belos::Unconverged;
+  try {
+    r = m.solver->solve();
+    rep.residual = m.solver->achievedTol();
+  } catch (const std::exception &) {
+    // Belos throws on a NaN residual (on every rank: the norm is global), i.e. a diverged
+    // step: a NaN pressure makes the velocities non-finite, and the step's finiteness check
+    // names the step and the cell instead of a Trilinos source line
+    m.x->putScalar(std::numeric_limits<double>::quiet_NaN());
+    rep.residual = std::numeric_limits<double>::quiet_NaN();
+  }
   rep.iterations = m.solver->getNumIters();
-  rep.residual = m.solver->achievedTol();
   rep.converged = r == Belos::Converged;
   m.remove_mean(*m.x);  // without an outlet the pressure level is arbitrary: zero mean
   auto xv = m.x->getData(0);

@@ -3,6 +3,7 @@
 
   flow_checks.py --flow BIN --root REPO cavity --re 100 --cells 32 --tolerance 0.02
   flow_checks.py --flow BIN --root REPO taylor-green --cells 16 32 64 --min-order 1.8
+  flow_checks.py --flow BIN --root REPO vreman --cells 32 --cs 0.5 --tolerance 0.03
   flow_checks.py --flow BIN --root REPO ranks --ranks 1 2 3 4 5 7 --tolerance 1e-6
   flow_checks.py --flow BIN --root REPO channel --cells 8 16 --tolerance 0.01
   flow_checks.py --flow BIN --root REPO outlet-patch --ranks 1 3 --tolerance 1e-8
@@ -129,6 +130,45 @@ def taylor_green(args, work):
     print("observed orders of accuracy: " + ", ".join("%.3f" % o for o in orders))
     ok = min(orders) >= args.min_order
     print("%s: minimum order %.3f, required %.2f" % ("PASS" if ok else "FAIL", min(orders), args.min_order))
+    return 0 if ok else 1
+
+
+def vreman(args, work):
+    """The Vreman sub-grid model in the solver (seed eq. 7): from the 2D Taylor-Green vortex
+    u = -cos x sin y, v = sin x cos y, where alpha = [[s, c], [-c, -s]] (c = cos x cos y,
+    s = sin x sin y), the model gives nu_T = 2.5 Cs^2 h^2 |c^2 - s^2| / sqrt(2 (c^2 + s^2)) and
+    takes kinetic energy out at the rate integral 2 nu_T S_ij S_ij dA, S_ij S_ij = 2 s^2. Two
+    short runs, with and without the model, differ in energy by that rate times the time."""
+    L = 2 * math.pi
+    n, cs, dt, steps = args.cells, args.cs, 1e-3, 10
+    case = os.path.join(work, "tg.toml")
+    write_tg_case(case, 0.01, steps * dt, dt)
+    energies = {}
+    for les in ("none", "vreman"):
+        out = os.path.join(work, "tg_" + les)
+        run_flow(args, case, args.ranks[0], ["grid.cells=[%d,%d,1]" % (n, n),
+                                             "domain.hi=[%r,%r,%r]" % (L, L, L / n),
+                                             'solver.les="%s"' % les, "solver.vreman_cs=%r" % cs,
+                                             "output.checkpoint_every=%d" % steps], out)
+        with h5py.File(os.path.join(out, "checkpoint.h5"), "r") as f:
+            u, v = f["u_face"][:], f["v_face"][:]
+        h = L / n
+        # the staggered kinetic energy per unit depth (each face counted once: periodic)
+        energies[les] = 0.5 * (np.sum(u[..., :n] ** 2) + np.sum(v[:, :n, :] ** 2)) * h * h
+    measured = (energies["none"] - energies["vreman"]) / (steps * dt)
+    m = 1024  # the integral by the midpoint rule, far finer than the grid
+    xc = (np.arange(m) + 0.5) * L / m
+    X, Y = np.meshgrid(xc, xc)
+    c, s = np.cos(X) * np.cos(Y), np.sin(X) * np.sin(Y)
+    h = L / n
+    nu_t = 2.5 * cs * cs * h * h * np.abs(c * c - s * s) / np.sqrt(2 * (c * c + s * s))
+    expected = np.sum(2 * nu_t * 2 * s * s) * (L / m) ** 2
+    dev = abs(measured - expected) / expected
+    print("Vreman, Cs %.2f on %d x %d: sub-grid dissipation %.6e (energy difference over %d steps "
+          "/ time), analytic %.6e, relative deviation %.2e (bound %.2g)"
+          % (cs, n, n, measured, steps, expected, dev, args.tolerance))
+    ok = dev < args.tolerance
+    print("PASS" if ok else "FAIL")
     return 0 if ok else 1
 
 
@@ -530,6 +570,11 @@ def main():
     t.add_argument("--min-order", type=float, default=1.8)
     t.add_argument("--dt", type=float, default=0.004)
     t.add_argument("--ranks", type=int, nargs="+", default=[1])
+    vr = sub.add_parser("vreman")
+    vr.add_argument("--cells", type=int, default=32)
+    vr.add_argument("--cs", type=float, default=0.5)
+    vr.add_argument("--tolerance", type=float, default=0.03)
+    vr.add_argument("--ranks", type=int, nargs="+", default=[1])
     r = sub.add_parser("ranks")
     r.add_argument("--ranks", type=int, nargs="+", default=[1, 2, 3, 4, 5, 7])
     r.add_argument("--tolerance", type=float, default=1e-6)
@@ -557,7 +602,7 @@ def main():
     args.flow = os.path.abspath(args.flow)
     work = tempfile.mkdtemp(prefix="bubbly-flow-check-")
     try:
-        rc = {"cavity": cavity, "taylor-green": taylor_green, "ranks": ranks, "restart": restart, "averages": averages, "porosity": porosity,
+        rc = {"cavity": cavity, "taylor-green": taylor_green, "vreman": vreman, "ranks": ranks, "restart": restart, "averages": averages, "porosity": porosity,
               "channel": channel, "outlet-patch": outlet_patch}[args.what](args, work)
     finally:
         shutil.rmtree(work, ignore_errors=True)
