@@ -1,6 +1,7 @@
 #include "boundary.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace bubbly::flow {
 namespace {
@@ -67,9 +68,14 @@ void for_each_across(const Padded &p, int d, F &&f) {
     }
 }
 
-void velocity_component(Field &c, int comp, const Boundaries &bc, const std::array<int, 3> &cells) {
-  const Padded &p = c.layout();
+// The ghost-cell rules, written once as a sequence of assignments emit(ghost, source, op,
+// value) (offsets into the padded box): apply_* carry each out at once, GhostPlan records
+// them to replay. The order matters: edge and corner ghosts read ghosts set before them.
+template <class Emit>
+void velocity_rules(const Padded &p, int comp, const Boundaries &bc,
+                    const std::array<int, 3> &cells, Emit &&emit) {
   auto inside = [&](int d, int i) { return i >= p.box.lo[d] && i < p.box.hi[d]; };
+  auto at = [&](const std::array<int, 3> &i) { return std::ptrdiff_t(p.index(i[0], i[1], i[2])); };
   for (int d = 0; d < 3; ++d) {
     if (bc.periodic(d)) continue;
     const int n = cells[std::size_t(d)];
@@ -84,13 +90,12 @@ void velocity_component(Field &c, int comp, const Boundaries &bc, const std::arr
           idx[std::size_t(d)] = plane;
           const BoundarySpot s = spot_at(bc, d, side, comp, idx, cells);
           const bool open = s.type == BoundaryType::outlet;
-          double value = 0;
-          if (inside(d, plane)) {
-            if (s.type == BoundaryType::inflow)
-              c(idx[0], idx[1], idx[2]) = inflow_velocity(bc, d, side, comp, idx, cells);
-            else if (!open)
-              c(idx[0], idx[1], idx[2]) = 0.0;
-            value = c(idx[0], idx[1], idx[2]);
+          const bool on_plane = inside(d, plane);
+          double value = 0;  // the plane's value, when it is known here
+          if (on_plane && !open) {
+            value = s.type == BoundaryType::inflow ? inflow_velocity(bc, d, side, comp, idx, cells)
+                                                   : 0.0;
+            emit(at(idx), at(idx), GhostOp::set, value);
           }
           for (int m = 1; m <= p.halo; ++m) {
             std::array<int, 3> ghost = idx, mirror = idx;
@@ -101,10 +106,13 @@ void velocity_component(Field &c, int comp, const Boundaries &bc, const std::arr
               // the plane is in the box when a ghost is; liquid coming back in through an outlet
               // brings no momentum of its own (a backflow guard: copying the face's value let the
               // inflow feed itself under the explicit scheme and grow without bound)
-              const bool backflow = side == 0 ? value > 0 : value < 0;
-              c(ghost[0], ghost[1], ghost[2]) = backflow ? 0.0 : value;
+              if (on_plane)
+                emit(at(ghost), at(idx), side == 0 ? GhostOp::outlet_low : GhostOp::outlet_high,
+                     0.0);
+              else
+                emit(at(ghost), at(ghost), GhostOp::set, 0.0);
             } else if (inside(d, mirror[std::size_t(d)])) {
-              c(ghost[0], ghost[1], ghost[2]) = 2.0 * value - c(mirror[0], mirror[1], mirror[2]);
+              emit(at(ghost), at(mirror), GhostOp::reflect, 2.0 * value);
             }
           }
         });
@@ -114,24 +122,75 @@ void velocity_component(Field &c, int comp, const Boundaries &bc, const std::arr
           std::array<int, 3> s = idx;
           s[std::size_t(d)] = side == 0 ? m : n - 1 - m;
           if (!inside(d, s[std::size_t(d)])) return;
-          const double inner = c(s[0], s[1], s[2]);
           const BoundaryType t = spot_at(bc, d, side, comp, idx, cells).type;
-          double &g = c(idx[0], idx[1], idx[2]);
           if (t == BoundaryType::wall)
-            g = 2.0 * vw - inner;
+            emit(at(idx), at(s), GhostOp::reflect, 2.0 * vw);
           else if (t == BoundaryType::inflow)
-            g = 2.0 * inflow_velocity(bc, d, side, comp, idx, cells) - inner;
+            emit(at(idx), at(s), GhostOp::reflect,
+                 2.0 * inflow_velocity(bc, d, side, comp, idx, cells));
           else if (t == BoundaryType::outlet && b.type != BoundaryType::outlet)
             // an outlet patch in a wall (the seed's slits): the liquid crosses the slit along
             // its normal, the tangential velocity is zero on its plane. Zero gradient there
             // lets liquid that comes back in carry the interior's tangential velocity, which
             // grows without bound under the explicit scheme (measured on the T1 column)
-            g = -inner;
+            emit(at(idx), at(s), GhostOp::negate, 0.0);
           else
-            g = inner;  // free-slip and whole-face outlets: zero normal gradient
+            emit(at(idx), at(s), GhostOp::copy, 0.0);  // free-slip, whole-face outlets
         });
       }
     }
+  }
+}
+
+template <class Emit>
+void scalar_rules(const Padded &p, const Boundaries &bc, const std::array<int, 3> &cells,
+                  AtOutlet outlet, Emit &&emit) {
+  for (int d = 0; d < 3; ++d) {
+    if (bc.periodic(d)) continue;
+    const int n = cells[std::size_t(d)];
+    const std::ptrdiff_t sd = p.stride(d);
+    for (int side = 0; side < 2; ++side) {
+      const bool open = outlet != AtOutlet::zero_gradient && bc.has_outlet(d, side);
+      for_each_ghost_plane(p, d, side, n, [&](std::array<int, 3> idx, int m) {
+        const int src = side == 0 ? m : n - 1 - m;  // the mirrored cell along d
+        if (src < p.box.lo[d] || src >= p.box.hi[d]) return;
+        const std::ptrdiff_t o = std::ptrdiff_t(p.index(idx[0], idx[1], idx[2]));
+        const std::ptrdiff_t from = o + (src - idx[std::size_t(d)]) * sd;
+        const BoundarySpot at =
+            open ? spot_at(bc, d, side, d, idx, cells) : BoundarySpot{BoundaryType::wall, 0.0};
+        if (at.type != BoundaryType::outlet) {
+          emit(o, from, GhostOp::copy, 0.0);
+        } else {
+          // the value on the boundary plane is p_out (or 0): mirror antisymmetrically about it
+          emit(o, from, GhostOp::reflect, outlet == AtOutlet::pressure ? 2.0 * at.pressure : 0.0);
+        }
+      });
+    }
+  }
+}
+
+// one assignment of the rules
+inline void carry_out(double *f, std::ptrdiff_t ghost, std::ptrdiff_t source, GhostOp op,
+                      double value) {
+  switch (op) {
+    case GhostOp::copy:
+      f[ghost] = f[source];
+      break;
+    case GhostOp::negate:
+      f[ghost] = -f[source];
+      break;
+    case GhostOp::reflect:
+      f[ghost] = value - f[source];
+      break;
+    case GhostOp::set:
+      f[ghost] = value;
+      break;
+    case GhostOp::outlet_low:
+      f[ghost] = f[source] > 0 ? 0.0 : f[source];
+      break;
+    case GhostOp::outlet_high:
+      f[ghost] = f[source] < 0 ? 0.0 : f[source];
+      break;
   }
 }
 
@@ -161,36 +220,53 @@ double inflow_velocity(const Boundaries &bc, int d, int side, int comp,
 
 void apply_velocity_boundaries(Field &u, Field &v, Field &w, const Boundaries &b,
                                const std::array<int, 3> &cells) {
-  velocity_component(u, 0, b, cells);
-  velocity_component(v, 1, b, cells);
-  velocity_component(w, 2, b, cells);
+  Field *f[3] = {&u, &v, &w};
+  for (int comp = 0; comp < 3; ++comp) {
+    double *data = f[comp]->data();
+    velocity_rules(f[comp]->layout(), comp, b, cells,
+                   [&](std::ptrdiff_t g, std::ptrdiff_t src, GhostOp op, double value) {
+                     carry_out(data, g, src, op, value);
+                   });
+  }
 }
 
 void apply_scalar_boundaries(Field &s, const Boundaries &bc, const std::array<int, 3> &cells,
                              AtOutlet outlet) {
-  const Padded &p = s.layout();
   double *data = s.data();
-  for (int d = 0; d < 3; ++d) {
-    if (bc.periodic(d)) continue;
-    const int n = cells[std::size_t(d)];
-    const std::ptrdiff_t sd = p.stride(d);
-    for (int side = 0; side < 2; ++side) {
-      const bool open = outlet != AtOutlet::zero_gradient && bc.has_outlet(d, side);
-      for_each_ghost_plane(p, d, side, n, [&](std::array<int, 3> idx, int m) {
-        const int src = side == 0 ? m : n - 1 - m;  // the mirrored cell along d
-        if (src < p.box.lo[d] || src >= p.box.hi[d]) return;
-        const std::ptrdiff_t o = std::ptrdiff_t(p.index(idx[0], idx[1], idx[2]));
-        const double inner = data[o + (src - idx[std::size_t(d)]) * sd];
-        double &g = data[o];
-        g = inner;
-        if (!open) return;
-        const BoundarySpot at = spot_at(bc, d, side, d, idx, cells);
-        if (at.type != BoundaryType::outlet) return;
-        // the value on the boundary plane is p_out (or 0): mirror antisymmetrically about it
-        g = (outlet == AtOutlet::pressure ? 2.0 * at.pressure : 0.0) - inner;
-      });
-    }
-  }
+  scalar_rules(s.layout(), bc, cells, outlet,
+               [&](std::ptrdiff_t g, std::ptrdiff_t src, GhostOp op, double value) {
+                 carry_out(data, g, src, op, value);
+               });
+}
+
+GhostPlan GhostPlan::velocity(const Padded &p, int comp, const Boundaries &b,
+                              const std::array<int, 3> &cells) {
+  GhostPlan plan;
+  plan.layout_ = p.box;
+  velocity_rules(p, comp, b, cells,
+                 [&](std::ptrdiff_t g, std::ptrdiff_t src, GhostOp op, double value) {
+                   plan.steps_.push_back(Step{g, src, value, op});
+                 });
+  return plan;
+}
+
+GhostPlan GhostPlan::scalar(const Padded &p, const Boundaries &b, const std::array<int, 3> &cells,
+                            AtOutlet outlet) {
+  GhostPlan plan;
+  plan.layout_ = p.box;
+  scalar_rules(p, b, cells, outlet,
+               [&](std::ptrdiff_t g, std::ptrdiff_t src, GhostOp op, double value) {
+                 plan.steps_.push_back(Step{g, src, value, op});
+               });
+  return plan;
+}
+
+void GhostPlan::apply(Field &f) const {
+  const IndexBox &box = f.layout().box;
+  if (box.lo != layout_.lo || box.hi != layout_.hi)
+    throw std::logic_error("GhostPlan::apply: the field's layout is not the plan's");
+  double *data = f.data();
+  for (const Step &s : steps_) carry_out(data, s.ghost, s.source, s.op, s.value);
 }
 
 }  // namespace bubbly::flow

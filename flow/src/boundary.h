@@ -88,6 +88,34 @@ enum class AtOutlet { zero_gradient, pressure, zero };
 void apply_scalar_boundaries(Field &s, const Boundaries &b, const std::array<int, 3> &cells,
                              AtOutlet outlet = AtOutlet::zero_gradient);
 
+// What one ghost assignment does: f[ghost] = f[source] (copy), -f[source] (negate),
+// value - f[source] (reflect), value (set), or at an outlet f[source] unless that flows back
+// in (> 0 through a low face, < 0 through a high one), then 0 (outlet_low, outlet_high).
+enum class GhostOp : unsigned char { copy, negate, reflect, set, outlet_low, outlet_high };
+
+// The ghost fill of apply_velocity_boundaries (one component) or apply_scalar_boundaries for
+// one field layout, recorded once as a list of assignments and replayed: the same arithmetic
+// in the same order, without finding each ghost's boundary rule again on every call.
+class GhostPlan {
+ public:
+  GhostPlan() = default;
+  static GhostPlan velocity(const Padded &p, int comp, const Boundaries &b,
+                            const std::array<int, 3> &cells);
+  static GhostPlan scalar(const Padded &p, const Boundaries &b, const std::array<int, 3> &cells,
+                          AtOutlet outlet = AtOutlet::zero_gradient);
+  void apply(Field &f) const;  // f must have the layout the plan was made for
+  std::size_t size() const { return steps_.size(); }
+
+ private:
+  struct Step {
+    std::ptrdiff_t ghost, source;
+    double value;
+    GhostOp op;
+  };
+  std::vector<Step> steps_;
+  IndexBox layout_;
+};
+
 // The inflow velocity component `comp` at face (d, side), at the position of that component's
 // ghost or boundary node `idx` (global staggered indices).
 double inflow_velocity(const Boundaries &b, int d, int side, int comp,

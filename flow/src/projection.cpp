@@ -33,6 +33,11 @@ ProjectionSolver::ProjectionSolver(MPI_Comm comm, const std::vector<IndexBox> &b
       const BoundaryType t = s.boundaries.face[std::size_t(d)][std::size_t(side)].type;
       open_ = open_ || t == BoundaryType::inflow || s.boundaries.has_outlet(d, side);
     }
+  for (int c = 0; c < 3; ++c)
+    velocity_ghosts_[std::size_t(c)] = GhostPlan::velocity(l, c, s.boundaries, s.cells);
+  pressure_ghosts_ = GhostPlan::scalar(l, s.boundaries, s.cells, AtOutlet::pressure);
+  eps_ghosts_ = GhostPlan::scalar(l, s.boundaries, s.cells, AtOutlet::zero_gradient);
+  phi_ghosts_ = GhostPlan::scalar(l, s.boundaries, s.cells, AtOutlet::zero);
   pressure_ = std::make_unique<PressureSolver>(comm, halo_, s.boundaries, s.cells, s.spacing, boxes,
                                                s.pressure_tolerance, s.pressure_max_iterations,
                                                s.pressure_preconditioner);
@@ -84,8 +89,8 @@ void ProjectionSolver::move_outlet_faces(bool pack) {
 
 void ProjectionSolver::refresh() {
   halo_.exchange({&u_, &v_, &w_, &p_});
-  apply_velocity_boundaries(u_, v_, w_, s_.boundaries, s_.cells);
-  apply_scalar_boundaries(p_, s_.boundaries, s_.cells, AtOutlet::pressure);
+  fill_velocity_ghosts();
+  pressure_ghosts_.apply(p_);
 }
 
 double ProjectionSolver::mass_residual(int i, int j, int k) const {
@@ -387,8 +392,8 @@ void ProjectionSolver::refresh_liquid_fraction() {
   // the new level (set by the caller: coupling or case file) and the old one, halos and
   // boundary ghosts filled, before either scheme's step uses them
   halo_.exchange({&eps_, &eps_old_});
-  apply_scalar_boundaries(eps_, s_.boundaries, s_.cells);
-  apply_scalar_boundaries(eps_old_, s_.boundaries, s_.cells);
+  eps_ghosts_.apply(eps_);
+  eps_ghosts_.apply(eps_old_);
 }
 
 StepReport ProjectionSolver::step_projection() {
@@ -443,7 +448,7 @@ StepReport ProjectionSolver::step_projection() {
   for (int c = 0; c < 3; ++c) std::swap(*r[std::size_t(c)], *r_old[std::size_t(c)]);
   lap(times_.momentum);
   halo_.exchange({&u_, &v_, &w_});
-  apply_velocity_boundaries(u_, v_, w_, s_.boundaries, s_.cells);
+  fill_velocity_ghosts();
   lap(times_.halo);
 
   // projection (continuity, seed eq. 3): div(eps_f grad phi) = (div(eps_f u*) + d eps/dt) / dt,
@@ -458,7 +463,7 @@ StepReport ProjectionSolver::step_projection() {
   rep.pressure_iterations = sr.iterations;
   rep.pressure_residual = sr.residual;
   halo_.exchange({&phi_});
-  apply_scalar_boundaries(phi_, s_.boundaries, s_.cells, AtOutlet::zero);
+  phi_ghosts_.apply(phi_);
   for (int c = 0; c < 3; ++c) {
     const std::size_t cc = std::size_t(c);
     const std::ptrdiff_t sc = L.stride(c);

@@ -161,6 +161,14 @@ class ProjectionSolver {
   MPI_Comm comm_;
   FlowSettings s_;
   HaloExchange halo_;
+  // the boundary ghost fills of this layout, recorded once (boundary.h)
+  std::array<GhostPlan, 3> velocity_ghosts_;
+  GhostPlan pressure_ghosts_, eps_ghosts_, phi_ghosts_;
+  void fill_velocity_ghosts() {
+    velocity_ghosts_[0].apply(u_);
+    velocity_ghosts_[1].apply(v_);
+    velocity_ghosts_[2].apply(w_);
+  }
   Field u_, v_, w_, p_, phi_, rhs_, eps_, eps_old_, eps_older_, mu_eff_, div_;
   Field ru_, rv_, rw_, ru_old_, rv_old_, rw_old_;
   std::array<Field, 3> force_;

@@ -179,7 +179,7 @@ StepReport ProjectionSolver::step_simple() {
     // the off-rank diagonals: the correction coefficients of the faces on a neighbour's side
     halo_.exchange({&u_, &v_, &w_, &face_weight_[0], &face_weight_[1], &face_weight_[2],
                     &face_coef_[0], &face_coef_[1], &face_coef_[2]});
-    apply_velocity_boundaries(u_, v_, w_, s_.boundaries, s_.cells);
+    fill_velocity_ghosts();
     lap(times_.halo);
 
     // pressure correction: div(eps_f (eps_f / a_P) grad phi) = d eps/dt + div(eps_f u*),
@@ -198,7 +198,7 @@ StepReport ProjectionSolver::step_simple() {
     rep.pressure_residual = sr.residual;
     lap(times_.pressure);
     halo_.exchange({&phi_});
-    apply_scalar_boundaries(phi_, s_.boundaries, s_.cells, AtOutlet::zero);
+    phi_ghosts_.apply(phi_);
     for (int c = 0; c < 3; ++c) {
       const std::size_t cc = std::size_t(c);
       const std::ptrdiff_t sc = L.stride(c);
