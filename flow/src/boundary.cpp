@@ -239,14 +239,15 @@ void apply_scalar_boundaries(Field &s, const Boundaries &bc, const std::array<in
                });
 }
 
+void GhostPlan::record(std::ptrdiff_t ghost, std::ptrdiff_t source, GhostOp op, double value) {
+  steps_.push_back(Step{ghost, source, value, op});
+}
+
 GhostPlan GhostPlan::velocity(const Padded &p, int comp, const Boundaries &b,
                               const std::array<int, 3> &cells) {
   GhostPlan plan;
   plan.layout_ = p.box;
-  velocity_rules(p, comp, b, cells,
-                 [&](std::ptrdiff_t g, std::ptrdiff_t src, GhostOp op, double value) {
-                   plan.steps_.push_back(Step{g, src, value, op});
-                 });
+  velocity_rules(p, comp, b, cells, [&](auto... step) { plan.record(step...); });
   return plan;
 }
 
@@ -254,10 +255,7 @@ GhostPlan GhostPlan::scalar(const Padded &p, const Boundaries &b, const std::arr
                             AtOutlet outlet) {
   GhostPlan plan;
   plan.layout_ = p.box;
-  scalar_rules(p, b, cells, outlet,
-               [&](std::ptrdiff_t g, std::ptrdiff_t src, GhostOp op, double value) {
-                 plan.steps_.push_back(Step{g, src, value, op});
-               });
+  scalar_rules(p, b, cells, outlet, [&](auto... step) { plan.record(step...); });
   return plan;
 }
 

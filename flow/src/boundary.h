@@ -114,6 +114,7 @@ class GhostPlan {
   };
   std::vector<Step> steps_;
   IndexBox layout_;
+  void record(std::ptrdiff_t ghost, std::ptrdiff_t source, GhostOp op, double value);
 };
 
 // The inflow velocity component `comp` at face (d, side), at the position of that component's
