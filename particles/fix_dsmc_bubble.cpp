@@ -27,7 +27,8 @@ FixDSMCBubble::FixDSMCBubble(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, nar
   // fix ID group dsmc/bubble seed S [local_step F] [max_substeps M] [boundary_momentum yes|no]
   const char *usage =
       "fix ID group dsmc/bubble seed S [local_step F] [max_substeps M] [nearest_neighbour TAU_L "
-      "MU_L] [boundary_momentum yes|no] (see particles/doc/fix_dsmc_bubble.md)";
+      "MU_L] [boundary_nearest yes|no] [boundary_momentum yes|no] (see "
+      "particles/doc/fix_dsmc_bubble.md)";
   if (narg < 5 || strcmp(arg[3], "seed") != 0)
     error->all(FLERR, fmt::format("Illegal fix dsmc/bubble command: expected {}", usage));
   const int s = utils::inumeric(FLERR, arg[4], false, lmp);
@@ -62,6 +63,12 @@ FixDSMCBubble::FixDSMCBubble(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, nar
                                       "response time and viscosity must be > 0",
                                       arg[iarg + 1], arg[iarg + 2]));
       ++iarg;  // three words
+    } else if (strcmp(arg[iarg], "boundary_nearest") == 0) {
+      if (strcmp(arg[iarg + 1], "yes") != 0 && strcmp(arg[iarg + 1], "no") != 0)
+        error->all(FLERR, fmt::format("Illegal fix dsmc/bubble boundary_nearest {}: expected yes "
+                                      "or no",
+                                      arg[iarg + 1]));
+      boundary_nearest_ = strcmp(arg[iarg + 1], "yes") == 0;
     } else if (strcmp(arg[iarg], "boundary_momentum") == 0) {
       if (strcmp(arg[iarg + 1], "yes") != 0 && strcmp(arg[iarg + 1], "no") != 0)
         error->all(FLERR, fmt::format("Illegal fix dsmc/bubble boundary_momentum {}: expected yes "
@@ -71,7 +78,8 @@ FixDSMCBubble::FixDSMCBubble(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, nar
     } else {
       error->all(FLERR,
                  fmt::format("Illegal fix dsmc/bubble keyword {}: valid keywords are "
-                             "local_step, max_substeps, nearest_neighbour, boundary_momentum; {}",
+                             "local_step, max_substeps, nearest_neighbour, boundary_nearest, "
+                             "boundary_momentum; {}",
                              arg[iarg], usage));
     }
   }
@@ -130,7 +138,7 @@ void FixDSMCBubble::end_of_step() {
   }
   scopes_step_ = update->ntimestep;
   int mine = count_substeps(), rounds = 1;
-  if (tau_liquid_ > 0) find_nearest();
+  if (tau_liquid_ > 0 || boundary_nearest_) find_nearest();
   MPI_Allreduce(&mine, &rounds, 1, MPI_INT, MPI_MAX, world);
   max_substeps_met_ = std::max(max_substeps_met_, double(rounds));
   for (int round = 0; round < rounds; ++round) {
@@ -295,9 +303,25 @@ int FixDSMCBubble::count_substeps() {
   return most;
 }
 
+bool FixDSMCBubble::near_process_boundary(const double *xi) const {
+  // within Rs of a face of this rank's sub-domain behind which another rank's bubbles lie: a
+  // face inside the box, or a periodic box face when the rank does not span that axis
+  const double rs = pair_->scope();
+  for (int d = 0; d < 3; ++d) {
+    const double lo = domain->sublo[d], hi = domain->subhi[d];
+    const double tol = 1e-12 * domain->prd[d];
+    const bool spans = lo - domain->boxlo[d] <= tol && domain->boxhi[d] - hi <= tol;
+    const bool shared_lo = lo - domain->boxlo[d] > tol || (domain->periodicity[d] && !spans);
+    const bool shared_hi = domain->boxhi[d] - hi > tol || (domain->periodicity[d] && !spans);
+    if ((shared_lo && xi[d] - lo < rs) || (shared_hi && hi - xi[d] < rs)) return true;
+  }
+  return false;
+}
+
 void FixDSMCBubble::find_nearest() {
   // positions are fixed within a step: the nearest partner of the scope (the first in id order
-  // at equal distance, so the same on any layout), kept if it overlaps and i's St < 1
+  // at equal distance, so the same on any layout), kept if it overlaps, for bubbles of St < 1
+  // (nearest_neighbour) or near a process boundary (boundary_nearest, seed §4.4.2)
   double **x = atom->x;
   const double *radius = atom->radius, *rmass = atom->rmass;
   nearest_.assign(scopes_.size(), -1);
@@ -306,7 +330,9 @@ void FixDSMCBubble::find_nearest() {
     const int i = sc.i;
     const double d = 2.0 * radius[i];
     const double rho = rmass[i] / (M_PI / 6.0 * d * d * d);
-    if (!(rho * d * d / (18.0 * mu_liquid_ * tau_liquid_) < 1.0)) continue;
+    const bool low_stokes =
+        tau_liquid_ > 0 && rho * d * d / (18.0 * mu_liquid_ * tau_liquid_) < 1.0;
+    if (!low_stokes && !(boundary_nearest_ && near_process_boundary(x[i]))) continue;
     int best = -1;
     double best2 = 0;
     for (int k = sc.begin; k < sc.end; ++k) {

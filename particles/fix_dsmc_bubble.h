@@ -67,6 +67,11 @@ class FixDSMCBubble : public Fix {
   std::vector<int> nearest_;  // per scope: the nearest partner (index in scope_partners_) if
                               // the bubble's St < 1 and they overlap, else -1; this step
   void find_nearest();
+  // boundary_nearest yes: the same nearest-neighbour rule, whatever the Stokes number, for
+  // bubbles within Rs of a process boundary (the seed's §4.4.2); it makes the outcome depend
+  // on the rank layout
+  bool boundary_nearest_ = false;
+  bool near_process_boundary(const double *xi) const;
 
   // the searching scope of every local bubble of the group, in id order (CSR), fixed over a step
   // (what a step reads, kept small: the scopes are swept three times per step)

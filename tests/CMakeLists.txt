@@ -205,6 +205,8 @@ bubbly_dsmc_check(dsmc_binary_mixture_santos mixture --phi 0.1 --x2 0.3)
 # nearest-neighbour collisions for St < 1 (Algorithm 3.1 lines 13-14) through the same
 # proposals and priorities: still bitwise across layouts (a prime included), momentum to round-off
 bubbly_dsmc_check(dsmc_nearest_neighbour_bitwise --steps 200 bitwise --layouts 1 2 3 5 --nn 1.0)
+# the seed's nearest-neighbour collisions near process boundaries (§4.4.2), opt-in
+bubbly_dsmc_check(dsmc_boundary_nearest --steps 200 boundary-nearest --layouts 2 3)
 bubbly_dsmc_check(dsmc_anisotropic_relaxation --steps 1000 relax --aniso 2)
 bubbly_dsmc_check(dsmc_binary_mixture_santos_2_ranks --ranks 2 mixture --phi 0.1 --x2 0.3)
 # closed box with hard walls: rate, wall pressure, energy
@@ -212,7 +214,7 @@ bubbly_dsmc_check(dsmc_closed_box_walls --steps 800 walls)
 bubbly_dsmc_check(dsmc_closed_box_walls_3_ranks --ranks 3 --steps 800 walls)
 set_tests_properties(dsmc_enskog_3_ranks dsmc_local_step_2_ranks dsmc_haff_cooling_2_ranks dsmc_bitwise_across_layouts
                      dsmc_binary_mixture_santos_2_ranks dsmc_closed_box_walls_3_ranks dsmc_nearest_neighbour_bitwise
-                     PROPERTIES LABELS "mpi;regression")
+                     dsmc_boundary_nearest PROPERTIES LABELS "mpi;regression")
 
 # the single rising bubble, coupled (seed §5.2): terminal velocity, layouts 1:1 and 8:3,
 # Euler against RK4, impulse and gas-volume balances
@@ -278,6 +280,8 @@ bubbly_lammps_error(inject_error_nozzle_outside "nozzle 1 at .0.2, 0.05, 0.01. i
                     "fix s all bubble/inject diameter 0.004 density 1 square 1 0 0.2 0.05 0.01 flow 1e-6")
 bubbly_lammps_error(inject_error_missing_flow "one of flow or superficial are needed"
                     "fix s all bubble/inject diameter 0.004 density 1 square 1 0 0.05 0.05 0.01")
+bubbly_lammps_error(dsmc_error_boundary_nearest_value "boundary_nearest maybe: expected yes or no"
+                    "pair_style dsmc/bubble 0.012\npair_coeff * * 1.0\nfix d all dsmc/bubble seed 1 boundary_nearest maybe")
 bubbly_lammps_error(dsmc_error_nearest_neighbour_values "nearest_neighbour 0 1e-3: the liquid response time and viscosity must be > 0"
                     "pair_style dsmc/bubble 0.012\npair_coeff * * 1.0\nfix d all dsmc/bubble seed 1 nearest_neighbour 0 1e-3")
 bubbly_lammps_error(dsmc_error_restitution_out_of_range "restitution 1.5 must lie in .0, 1."

@@ -329,6 +329,40 @@ def bitwise(args):
     return 0 if same else 1
 
 
+def boundary_nearest(args):
+    """boundary_nearest yes (the seed's §4.4.2): the nearest-neighbour rule for bubbles within
+    Rs of a process boundary. On one rank of a periodic box there is no process boundary, so
+    the run must be bitwise the plain one; on several ranks nearest-neighbour collisions must
+    occur there, and every pair must still conserve momentum to round-off."""
+    work = tempfile.mkdtemp(prefix="bubbly-dsmc-boundary-nearest-")
+    run(args, 1, cwd=work, write=1, steps=0, N=args.N, seed=args.seed)
+    digests, ok = {}, True
+    for r, bnn in [(1, "no"), (1, "yes")] + [(r, "yes") for r in args.layouts]:
+        res = result(run(args, r, cwd=work, read=1, dump=1, N=args.N, steps=args.steps, seed=args.seed,
+                         bnn=bnn))
+        with open(os.path.join(work, "kinetic-box.velocities"), "rb") as f:
+            import hashlib
+            digest = hashlib.sha256(f.read()).hexdigest()[:16]
+        digests[(r, bnn)] = digest
+        print("%d rank(s), boundary_nearest %s: %d collisions, %d nearest-neighbour, f/f_Enskog %.4f, "
+              "momentum change %.1e, velocities sha256 %s" % (r, bnn, int(res["coll"]), int(res["nearest"]),
+                                                             res["ratio"], res["dp"], digest))
+        if res["dp"] > 1e-12:
+            print("FAIL: momentum not conserved")
+            ok = False
+        if r == 1 and res["nearest"] != 0:
+            print("FAIL: a single rank of a periodic box has no process boundary")
+            ok = False
+        if r > 1 and res["nearest"] <= 0:
+            print("FAIL: no nearest-neighbour collision near the process boundaries")
+            ok = False
+    if digests[(1, "no")] != digests[(1, "yes")]:
+        print("FAIL: on one rank boundary_nearest changed the run")
+        ok = False
+    print("PASS" if ok else "FAIL")
+    return 0 if ok else 1
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--lmp", required=True)
@@ -360,8 +394,10 @@ def main():
     b = sub.add_parser("bitwise")
     b.add_argument("--layouts", type=int, nargs="+", default=[1, 2, 3, 4])
     b.add_argument("--nn", type=float, default=0, help="nearest_neighbour with this tau_l (0: off)")
+    bn = sub.add_parser("boundary-nearest")
+    bn.add_argument("--layouts", type=int, nargs="+", default=[2, 3])
     args = ap.parse_args()
-    return {"frequency": frequency, "haff": haff, "bitwise": bitwise, "mixture": mixture, "relax": relax,
+    return {"boundary-nearest": boundary_nearest, "frequency": frequency, "haff": haff, "bitwise": bitwise, "mixture": mixture, "relax": relax,
             "walls": walls}[args.what](args)
 
 
