@@ -63,18 +63,13 @@ FixDSMCBubble::FixDSMCBubble(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, nar
                                       "response time and viscosity must be > 0",
                                       arg[iarg + 1], arg[iarg + 2]));
       ++iarg;  // three words
-    } else if (strcmp(arg[iarg], "boundary_nearest") == 0) {
+    } else if (strcmp(arg[iarg], "boundary_nearest") == 0 ||
+               strcmp(arg[iarg], "boundary_momentum") == 0) {
       if (strcmp(arg[iarg + 1], "yes") != 0 && strcmp(arg[iarg + 1], "no") != 0)
-        error->all(FLERR, fmt::format("Illegal fix dsmc/bubble boundary_nearest {}: expected yes "
-                                      "or no",
-                                      arg[iarg + 1]));
-      boundary_nearest_ = strcmp(arg[iarg + 1], "yes") == 0;
-    } else if (strcmp(arg[iarg], "boundary_momentum") == 0) {
-      if (strcmp(arg[iarg + 1], "yes") != 0 && strcmp(arg[iarg + 1], "no") != 0)
-        error->all(FLERR, fmt::format("Illegal fix dsmc/bubble boundary_momentum {}: expected yes "
-                                      "or no",
-                                      arg[iarg + 1]));
-      boundary_momentum_ = strcmp(arg[iarg + 1], "yes") == 0;
+        error->all(FLERR, fmt::format("Illegal fix dsmc/bubble {} {}: expected yes or no",
+                                      arg[iarg], arg[iarg + 1]));
+      (strcmp(arg[iarg], "boundary_nearest") == 0 ? boundary_nearest_ : boundary_momentum_) =
+          strcmp(arg[iarg + 1], "yes") == 0;
     } else {
       error->all(FLERR,
                  fmt::format("Illegal fix dsmc/bubble keyword {}: valid keywords are "
