@@ -111,6 +111,12 @@ bubbly_flow_check(flow_rank_independence "mpi;regression" ranks --ranks 1 2 3 4 
                   --max-iteration-spread 1)
 bubbly_flow_check(flow_rank_independence_amg "mpi;regression" --set "solver.pressure_preconditioner=\"amg\""
                   ranks --ranks 1 2 5 --tolerance 1e-6 --max-iteration-spread 3)
+# the pressure equation by GMRES instead of CG: the same validation and layout independence
+bubbly_flow_check(flow_cavity_re100_ghia_pressure_gmres "regression" --set "solver.pressure_solver=\"gmres\""
+                  cavity --re 100 --cells 32 --tolerance 0.02)
+bubbly_flow_check(flow_rank_independence_pressure_gmres "mpi;regression"
+                  --set "solver.pressure_solver=\"gmres\"" ranks --ranks 1 2 5 --tolerance 1e-6
+                  --max-iteration-spread 1)
 bubbly_flow_check(flow_restart "mpi;regression" restart --ranks 2 3)
 bubbly_flow_check(flow_time_averages "regression" averages --cells 64 --ranks 2)
 bubbly_flow_check(flow_variable_liquid_fraction "mpi;regression" porosity --ranks 1 3)

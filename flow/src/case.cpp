@@ -287,6 +287,9 @@ Case read_case(const std::string &path, const std::vector<std::string> &override
   c.solver.pressure_preconditioner =
       in.choice("solver", "pressure_preconditioner", "multigrid", preconditioners,
                 "preconditioner of the pressure CG: geometric multigrid or MueLu AMG");
+  const std::vector<std::string> pressure_krylov{"cg", "gmres"};
+  c.solver.pressure_solver = in.choice("solver", "pressure_solver", "cg", pressure_krylov,
+                                       "Belos solver of the pressure equation");
 
   const std::vector<std::string> krylov{"bicgstab", "gmres"};
   c.solver.momentum_solver = in.choice("solver", "momentum_solver", "bicgstab", krylov,

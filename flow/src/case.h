@@ -41,6 +41,7 @@ struct Case {
     double pressure_tolerance = 1e-8;
     int pressure_max_iterations = 500;
     std::string pressure_preconditioner = "multigrid";  // multigrid | amg
+    std::string pressure_solver = "cg";                 // cg | gmres
     std::string les = "none";                           // none | vreman
     double vreman_cs = 0.1;
     // SIMPLE (seed §3.3.1): implicit momentum by Belos, outer iterations per step

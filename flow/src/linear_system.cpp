@@ -1,6 +1,7 @@
 #include "linear_system.h"
 
 #include <limits>
+#include <string>
 
 #include <BelosSolverFactory.hpp>
 #include <BelosTpetraAdapter.hpp>
@@ -129,7 +130,8 @@ SolveReport SparseSystem::solve(const std::vector<double> &b, std::vector<double
   try {
     r = m.solver->solve();
     rep.residual = m.solver->achievedTol();
-  } catch (const std::exception &) {
+  } catch (const std::exception &e) {
+    if (std::string(e.what()).find("NaN") == std::string::npos) throw;  // not a diverged step
     // a NaN residual (a diverged step, on every rank): NaN velocities, which the step's
     // finiteness check reports with the step and the cell
     m.x->putScalar(std::numeric_limits<double>::quiet_NaN());

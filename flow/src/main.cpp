@@ -230,6 +230,7 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
     fs.dt = c.dt;
     fs.pressure_tolerance = c.solver.pressure_tolerance;
     fs.pressure_preconditioner = c.solver.pressure_preconditioner;
+    fs.pressure_solver = c.solver.pressure_solver;
     fs.pressure_max_iterations = c.solver.pressure_max_iterations;
     fs.boundaries = c.boundaries;
     if (rank == 0) print_open_boundaries(c);

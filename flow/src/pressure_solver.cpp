@@ -1,6 +1,7 @@
 #include "pressure_solver.h"
 
 #include <limits>
+#include <string>
 
 #include <BelosSolverFactory.hpp>
 #include <BelosTpetraAdapter.hpp>
@@ -196,7 +197,8 @@ PressureSolver::PressureSolver(MPI_Comm comm, HaloExchange &halo, const Boundari
                                const std::array<int, 3> &cells,
                                const std::array<double, 3> &spacing,
                                const std::vector<IndexBox> &boxes, double tolerance,
-                               int max_iterations, const std::string &preconditioner)
+                               int max_iterations, const std::string &preconditioner,
+                               const std::string &method)
     : impl_(std::make_unique<Impl>()) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
@@ -269,7 +271,9 @@ PressureSolver::PressureSolver(MPI_Comm comm, HaloExchange &halo, const Boundari
   params->set("Convergence Tolerance", tolerance);
   params->set("Maximum Iterations", max_iterations);
   Belos::SolverFactory<SC, Vector, Operator> factory;
-  m.solver = factory.create("CG", params);
+  // CG for the symmetric operator; GMRES (restarted, 50 vectors) as the robust alternative
+  if (method == "gmres") params->set("Num Blocks", 50);
+  m.solver = factory.create(method == "gmres" ? "GMRES" : "CG", params);
 }
 
 PressureSolver::~PressureSolver() = default;
@@ -311,7 +315,8 @@ SolveReport PressureSolver::solve(const Field &rhs, Field &phi) {
   try {
     r = m.solver->solve();
     rep.residual = m.solver->achievedTol();
-  } catch (const std::exception &) {
+  } catch (const std::exception &e) {
+    if (std::string(e.what()).find("NaN") == std::string::npos) throw;  // not a diverged step
     // Belos throws on a NaN residual (on every rank: the norm is global), i.e. a diverged
     // step: a NaN pressure makes the velocities non-finite, and the step's finiteness check
     // names the step and the cell instead of a Trilinos source line

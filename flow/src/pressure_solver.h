@@ -30,7 +30,8 @@ class PressureSolver {
   PressureSolver(MPI_Comm comm, HaloExchange &halo, const Boundaries &bc,
                  const std::array<int, 3> &cells, const std::array<double, 3> &spacing,
                  const std::vector<IndexBox> &boxes, double tolerance, int max_iterations,
-                 const std::string &preconditioner = "multigrid");  // or "amg"
+                 const std::string &preconditioner = "multigrid",  // or "amg"
+                 const std::string &method = "cg");                // or "gmres"
   ~PressureSolver();
   // Sets the face weights of div(eps_f grad) from the cell liquid fraction (halo filled) and
   // refreshes the preconditioner (multigrid: new coarse weights; AMG: same aggregates, new

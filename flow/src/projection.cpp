@@ -40,7 +40,7 @@ ProjectionSolver::ProjectionSolver(MPI_Comm comm, const std::vector<IndexBox> &b
   phi_ghosts_ = GhostPlan::scalar(l, s.boundaries, s.cells, AtOutlet::zero);
   pressure_ = std::make_unique<PressureSolver>(comm, halo_, s.boundaries, s.cells, s.spacing, boxes,
                                                s.pressure_tolerance, s.pressure_max_iterations,
-                                               s.pressure_preconditioner);
+                                               s.pressure_preconditioner, s.pressure_solver);
   if (s.scheme == "simple") setup_simple();
 }
 

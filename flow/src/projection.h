@@ -33,6 +33,7 @@ struct FlowSettings {
   double pressure_tolerance = 1e-8;
   int pressure_max_iterations = 500;
   std::string pressure_preconditioner = "multigrid";  // multigrid | amg
+  std::string pressure_solver = "cg";                 // cg | gmres
   Boundaries boundaries;
   // "projection" (explicit AB2 + pressure projection) or "simple" (implicit backward Euler,
   // SIMPLE outer iterations, seed §3.3.1)
