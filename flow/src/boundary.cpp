@@ -68,9 +68,9 @@ void for_each_across(const Padded &p, int d, F &&f) {
     }
 }
 
-// The ghost-cell rules, written once as a sequence of assignments emit(ghost, source, op,
-// value) (offsets into the padded box): apply_* carry each out at once, GhostPlan records
-// them to replay. The order matters: edge and corner ghosts read ghosts set before them.
+// The ghost-cell rules, written as a sequence of assignments emit(ghost, source, op, value)
+// (offsets into the padded box) that GhostPlan records to replay. The order matters: edge and
+// corner ghosts read ghosts set before them.
 template <class Emit>
 void velocity_rules(const Padded &p, int comp, const Boundaries &bc,
                     const std::array<int, 3> &cells, Emit &&emit) {
@@ -216,27 +216,6 @@ double inflow_velocity(const Boundaries &bc, int d, int side, int comp,
     v *= 6.0 * s * (1.0 - s);
   }
   return v;
-}
-
-void apply_velocity_boundaries(Field &u, Field &v, Field &w, const Boundaries &b,
-                               const std::array<int, 3> &cells) {
-  Field *f[3] = {&u, &v, &w};
-  for (int comp = 0; comp < 3; ++comp) {
-    double *data = f[comp]->data();
-    velocity_rules(f[comp]->layout(), comp, b, cells,
-                   [&](std::ptrdiff_t g, std::ptrdiff_t src, GhostOp op, double value) {
-                     carry_out(data, g, src, op, value);
-                   });
-  }
-}
-
-void apply_scalar_boundaries(Field &s, const Boundaries &bc, const std::array<int, 3> &cells,
-                             AtOutlet outlet) {
-  double *data = s.data();
-  scalar_rules(s.layout(), bc, cells, outlet,
-               [&](std::ptrdiff_t g, std::ptrdiff_t src, GhostOp op, double value) {
-                 carry_out(data, g, src, op, value);
-               });
 }
 
 void GhostPlan::record(std::ptrdiff_t ghost, std::ptrdiff_t source, GhostOp op, double value) {

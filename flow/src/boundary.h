@@ -70,13 +70,8 @@ struct Boundaries {
   }
 };
 
-// Sets the boundary faces and ghost layers of the staggered velocity (u, v, w). An outlet's
-// normal face is left as it is (the projection solves for it).
-void apply_velocity_boundaries(Field &u, Field &v, Field &w, const Boundaries &b,
-                               const std::array<int, 3> &cells);
-
 // The boundary type that sets the ghost (or boundary) node `idx` of velocity component `comp`
-// beyond face (d, side), by the rule apply_velocity_boundaries uses: a wall or inflow mirrors
+// beyond face (d, side), by the rule GhostPlan::velocity records: a wall or inflow mirrors
 // the tangential components (ghost = 2 V - inner), slip and outlets copy them.
 BoundaryType velocity_ghost_type(const Boundaries &b, int d, int side, int comp,
                                  const std::array<int, 3> &idx, const std::array<int, 3> &cells);
@@ -84,18 +79,17 @@ BoundaryType velocity_ghost_type(const Boundaries &b, int d, int side, int comp,
 // What a cell-centred scalar does at an outlet: keep zero normal gradient like everywhere else
 // (liquid fraction), take the outlet pressure (p), or vanish there (the increment phi).
 enum class AtOutlet { zero_gradient, pressure, zero };
-// Zero normal gradient for a cell-centred scalar at non-periodic faces, except at outlets.
-void apply_scalar_boundaries(Field &s, const Boundaries &b, const std::array<int, 3> &cells,
-                             AtOutlet outlet = AtOutlet::zero_gradient);
 
 // What one ghost assignment does: f[ghost] = f[source] (copy), -f[source] (negate),
 // value - f[source] (reflect), value (set), or at an outlet f[source] unless that flows back
 // in (> 0 through a low face, < 0 through a high one), then 0 (outlet_low, outlet_high).
 enum class GhostOp : unsigned char { copy, negate, reflect, set, outlet_low, outlet_high };
 
-// The ghost fill of apply_velocity_boundaries (one component) or apply_scalar_boundaries for
-// one field layout, recorded once as a list of assignments and replayed: the same arithmetic
-// in the same order, without finding each ghost's boundary rule again on every call.
+// The ghost fill of one field layout, recorded once as a list of assignments and replayed
+// without finding each ghost's boundary rule again on every call. velocity(): the boundary
+// faces and ghost layers of one staggered velocity component (an outlet's normal face is left
+// as it is: the projection solves for it); scalar(): zero normal gradient for a cell-centred
+// scalar at non-periodic faces, except at outlets as `outlet` says.
 class GhostPlan {
  public:
   GhostPlan() = default;

@@ -1,7 +1,6 @@
 #include "linear_system.h"
 
-#include <limits>
-#include <string>
+#include "belos_solve.h"
 
 #include <BelosSolverFactory.hpp>
 #include <BelosTpetraAdapter.hpp>
@@ -125,20 +124,7 @@ SolveReport SparseSystem::solve(const std::vector<double> &b, std::vector<double
   }
   m.problem->setProblem(m.x, m.b);
   m.solver->setProblem(m.problem);
-  SolveReport rep;
-  Belos::ReturnType r = Belos::Unconverged;
-  try {
-    r = m.solver->solve();
-    rep.residual = m.solver->achievedTol();
-  } catch (const std::exception &e) {
-    if (std::string(e.what()).find("NaN") == std::string::npos) throw;  // not a diverged step
-    // a NaN residual (a diverged step, on every rank): NaN velocities, which the step's
-    // finiteness check reports with the step and the cell
-    m.x->putScalar(std::numeric_limits<double>::quiet_NaN());
-    rep.residual = std::numeric_limits<double>::quiet_NaN();
-  }
-  rep.iterations = m.solver->getNumIters();
-  rep.converged = r == Belos::Converged;
+  const SolveReport rep = solve_reporting_nan(*m.solver, *m.x);
   auto xv = m.x->getData(0);
   for (LO q = 0; q < m.rows; ++q) x[std::size_t(q)] = xv[q];
   return rep;

@@ -1,7 +1,6 @@
 #include "pressure_solver.h"
 
-#include <limits>
-#include <string>
+#include "belos_solve.h"
 
 #include <BelosSolverFactory.hpp>
 #include <BelosTpetraAdapter.hpp>
@@ -310,21 +309,7 @@ SolveReport PressureSolver::solve(const Field &rhs, Field &phi) {
   m.remove_mean(*m.b);
   m.problem->setProblem(m.x, m.b);
   m.solver->setProblem(m.problem);
-  SolveReport rep;
-  Belos::ReturnType r = Belos::Unconverged;
-  try {
-    r = m.solver->solve();
-    rep.residual = m.solver->achievedTol();
-  } catch (const std::exception &e) {
-    if (std::string(e.what()).find("NaN") == std::string::npos) throw;  // not a diverged step
-    // Belos throws on a NaN residual (on every rank: the norm is global), i.e. a diverged
-    // step: a NaN pressure makes the velocities non-finite, and the step's finiteness check
-    // names the step and the cell instead of a Trilinos source line
-    m.x->putScalar(std::numeric_limits<double>::quiet_NaN());
-    rep.residual = std::numeric_limits<double>::quiet_NaN();
-  }
-  rep.iterations = m.solver->getNumIters();
-  rep.converged = r == Belos::Converged;
+  const SolveReport rep = solve_reporting_nan(*m.solver, *m.x);
   m.remove_mean(*m.x);  // without an outlet the pressure level is arbitrary: zero mean
   auto xv = m.x->getData(0);
   coupler::for_each_cell(m.owned,
