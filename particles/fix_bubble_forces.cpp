@@ -327,3 +327,11 @@ double FixBubbleForces::compute_vector(int n) {
   MPI_Allreduce(&impulse_[n], &all, 1, MPI_DOUBLE, MPI_SUM, world);
   return all;
 }
+
+double FixBubbleForces::stokes_number(double d, double rho_g) const {
+  if (!drag_on_) return INFINITY;
+  const double g = std::sqrt(gravity_[0] * gravity_[0] + gravity_[1] * gravity_[1] +
+                             gravity_[2] * gravity_[2]);
+  if (!(g > 0)) return INFINITY;  // no buoyancy, no rise: the bubble's own inertia decides
+  return cl::bubble_stokes_number(d, rho_l_, rho_g, mu_l_, sigma_, g, drag_, cvm_);
+}

@@ -31,6 +31,10 @@ class FixBubbleForces : public Fix {
   void initial_integrate(int) override;
   void post_run() override;
   double compute_vector(int) override;
+  // St = tau_bub / tau_l of a bubble of diameter d and gas density rho_g in this fix's liquid,
+  // with its drag and virtual mass (closures.h bubble_stokes_number); +inf without drag.
+  // fix dsmc/bubble asks for it (Algorithm 3.1 line 13), so the liquid is typed once
+  double stokes_number(double d, double rho_g) const;
 
  private:
   // the liquid at a bubble: velocity, pressure gradient, material derivative, vorticity, eps_l

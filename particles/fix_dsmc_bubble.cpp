@@ -13,7 +13,9 @@
 #include "domain.h"
 #include "dsmc/kinetics.h"
 #include "error.h"
+#include "fix_bubble_forces.h"
 #include "force.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair_dsmc_bubble.h"
@@ -24,11 +26,10 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixDSMCBubble::FixDSMCBubble(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, narg, arg) {
-  // fix ID group dsmc/bubble seed S [local_step F] [max_substeps M] [boundary_momentum yes|no]
   const char *usage =
-      "fix ID group dsmc/bubble seed S [local_step F] [max_substeps M] [nearest_neighbour TAU_L "
-      "MU_L] [boundary_nearest yes|no] [boundary_momentum yes|no] (see "
-      "particles/doc/fix_dsmc_bubble.md)";
+      "fix ID group dsmc/bubble seed S [collision seed|impact] [local_step F] "
+      "[max_substeps M] [nearest_neighbour auto|off|TAU_L MU_L] [boundary_nearest yes|no] "
+      "[boundary_momentum yes|no] (see particles/doc/fix_dsmc_bubble.md)";
   if (narg < 5 || strcmp(arg[3], "seed") != 0)
     error->all(FLERR, fmt::format("Illegal fix dsmc/bubble command: expected {}", usage));
   const int s = utils::inumeric(FLERR, arg[4], false, lmp);
@@ -39,7 +40,17 @@ FixDSMCBubble::FixDSMCBubble(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, nar
     if (iarg + 1 >= narg)
       error->all(FLERR, fmt::format("Illegal fix dsmc/bubble: keyword {} needs a value; {}",
                                     arg[iarg], usage));
-    if (strcmp(arg[iarg], "local_step") == 0) {
+    if (strcmp(arg[iarg], "collision") == 0) {
+      const std::string m = arg[iarg + 1];
+      if (m == "seed")
+        model_ = Model::seed;
+      else if (m == "impact")
+        model_ = Model::impact;
+      else
+        error->all(FLERR, fmt::format("Illegal fix dsmc/bubble collision {}: expected seed "
+                                      "(Algorithm 3.1) or impact",
+                                      m));
+    } else if (strcmp(arg[iarg], "local_step") == 0) {
       local_step_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(local_step_ > 0 && local_step_ <= 1))
         error->all(FLERR, fmt::format("Illegal fix dsmc/bubble local_step {}: must be in (0, 1] "
@@ -52,16 +63,22 @@ FixDSMCBubble::FixDSMCBubble(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, nar
         error->all(FLERR, fmt::format("Illegal fix dsmc/bubble max_substeps {}: must be >= 1",
                                       arg[iarg + 1]));
     } else if (strcmp(arg[iarg], "nearest_neighbour") == 0) {
+      if (strcmp(arg[iarg + 1], "auto") == 0 || strcmp(arg[iarg + 1], "off") == 0) {
+        nearest_mode_ = strcmp(arg[iarg + 1], "auto") == 0 ? Nearest::automatic : Nearest::off;
+        continue;
+      }
       if (iarg + 2 >= narg)
-        error->all(FLERR, fmt::format("Illegal fix dsmc/bubble: nearest_neighbour needs the liquid "
-                                      "response time TAU_L and viscosity MU_L; {}",
-                                      usage));
+        error->all(FLERR, fmt::format("Illegal fix dsmc/bubble nearest_neighbour {}: expected auto, "
+                                      "off, or the liquid response time TAU_L and viscosity "
+                                      "MU_L; {}",
+                                      arg[iarg + 1], usage));
       tau_liquid_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       mu_liquid_ = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
       if (!(tau_liquid_ > 0) || !(mu_liquid_ > 0))
         error->all(FLERR, fmt::format("Illegal fix dsmc/bubble nearest_neighbour {} {}: the liquid "
                                       "response time and viscosity must be > 0",
                                       arg[iarg + 1], arg[iarg + 2]));
+      nearest_mode_ = Nearest::given;
       ++iarg;  // three words
     } else if (strcmp(arg[iarg], "boundary_nearest") == 0 ||
                strcmp(arg[iarg], "boundary_momentum") == 0) {
@@ -73,14 +90,14 @@ FixDSMCBubble::FixDSMCBubble(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, nar
     } else {
       error->all(FLERR,
                  fmt::format("Illegal fix dsmc/bubble keyword {}: valid keywords are "
-                             "local_step, max_substeps, nearest_neighbour, boundary_nearest, "
-                             "boundary_momentum; {}",
+                             "collision, local_step, max_substeps, nearest_neighbour, "
+                             "boundary_nearest, boundary_momentum; {}",
                              arg[iarg], usage));
     }
   }
   nevery = 1;
-  // Comm sizes its buffers from these at init: the largest exchanges are 3-vectors
-  comm_forward = 3;
+  // Comm sizes its buffers from these at init
+  comm_forward = 6;  // velocities, and positions moved within the step (Algorithm 3.1 line 18)
   comm_reverse = 4;  // the impulse and, for boundary_momentum, the rank it comes from
   vector_flag = 1;
   // 6 totals, then the collisions of every type pair I <= J: (1,1), (1,2), ..., (2,2), ...
@@ -107,6 +124,42 @@ void FixDSMCBubble::init() {
     error->all(FLERR, "Fix dsmc/bubble requires atom_style sphere (radius and rmass)");
   if (!comm->ghost_velocity)
     error->all(FLERR, "Fix dsmc/bubble requires ghost velocities: add 'comm_modify vel yes'");
+  if (uses_positions() && domain->triclinic)
+    error->all(FLERR, "Fix dsmc/bubble collision seed needs an orthogonal box (it "
+                      "moves ghost positions within the step); use collision impact");
+  // the liquid of Algorithm 3.1 line 13 is fix bubble/forces's (one place for its properties)
+  forces_ = nullptr;
+  for (int f = 0; f < modify->nfix && !forces_; ++f)
+    forces_ = dynamic_cast<FixBubbleForces *>(modify->fix[f]);
+  stokes_d_ = stokes_rho_ = -1;
+}
+
+bool FixDSMCBubble::nearest_on() const {
+  return nearest_mode_ == Nearest::given || (nearest_mode_ == Nearest::automatic && forces_);
+}
+
+double FixDSMCBubble::stokes_number(double d, double rho) {
+  // Algorithm 3.1 line 13, St = tau_bub / tau_l: from fix bubble/forces (its liquid and
+  // closures), or for a dry run from the given tau_l and mu_l (Stokes drag on the gas alone)
+  if (nearest_mode_ == Nearest::given) return rho * d * d / (18.0 * mu_liquid_ * tau_liquid_);
+  if (d != stokes_d_ || rho != stokes_rho_) {
+    stokes_ = forces_->stokes_number(d, rho);
+    stokes_d_ = d;
+    stokes_rho_ = rho;
+  }
+  return stokes_;
+}
+
+double FixDSMCBubble::acceptance_factor() const {
+  // seed: only approaching pairs collide, half of those drawn from an isotropic scope, so 2
+  return model_ == Model::seed ? 2.0 : 1.0;
+}
+
+double FixDSMCBubble::time_left(int round, int rounds) const {
+  // round k of R ends at (k + 1) dt / R: a collision there changes where the pair is at the end
+  // of the step by dv (R - k - 1) dt / R. The impact model keeps the positions of the step
+  if (!uses_positions()) return 0.0;
+  return update->dt * double(rounds - round - 1) / double(rounds);
 }
 
 namespace {
@@ -122,7 +175,9 @@ void FixDSMCBubble::end_of_step() {
   // round (1) every bubble due proposes a collision; (2) a bubble in several proposals keeps the
   // one of highest priority (reverse then forward comm of the maximum) and the losers wait for
   // the next pass of the same round, so no accepted collision is lost; (3) the winners collide,
-  // the owner of i sending j's impulse to j's owner. Positions stay fixed within a step.
+  // the owner of i sending j's impulse to j's owner. In the seed's models a collision of round k
+  // of R also moves the pair by dv (R - k - 1) dt / R (line 18: they fly apart for the rest of
+  // the step); the impact model keeps the positions of the step.
   // the scopes follow the neighbour list: refreshed when it is rebuilt, i.e. once a bubble has
   // moved more than half the shell (Algorithm 3.1 lines 19-23); the local indices they hold are
   // valid exactly until then
@@ -133,15 +188,16 @@ void FixDSMCBubble::end_of_step() {
   }
   scopes_step_ = update->ntimestep;
   int mine = count_substeps(), rounds = 1;
-  if (tau_liquid_ > 0 || boundary_nearest_) find_nearest();
+  if (nearest_on() || boundary_nearest_) find_nearest();
   MPI_Allreduce(&mine, &rounds, 1, MPI_INT, MPI_MAX, world);
   max_substeps_met_ = std::max(max_substeps_met_, double(rounds));
   for (int round = 0; round < rounds; ++round) {
     // collisions of the earlier rounds may have sped bubbles up
     fastest_ = round == 0 ? fastest_ : fastest_speed();
     propose(round, rounds);
-    resolve();
+    resolve(round, rounds);
   }
+  shift_ = 0;
   timer_.stop();
 }
 
@@ -209,7 +265,13 @@ void FixDSMCBubble::build_scopes() {
   scopes_.clear();
   scope_partners_.clear();
   scope_weights_.clear();
-  pair_->bin_atoms(groupbit);
+  // the seed's model tests the pair's positions, so its partners must be those within Rs now,
+  // not at the last rebuild: it keeps a Verlet list of radius Rs + skin (Algorithm 3.1's
+  // R_shell), complete within Rs until the next rebuild, and refuses a draw beyond Rs. The
+  // impact model needs only who was within Rs (its density estimate)
+  const double rs = pair_->scope();
+  const double list_radius = uses_positions() ? rs + neighbor->skin : rs;
+  pair_->bin_atoms(groupbit, list_radius);
   for (int b = 0; b < pair_->binned_count(); b++) {
     const int i = pair_->binned_index(b);
     if (i >= atom->nlocal) continue;
@@ -220,16 +282,20 @@ void FixDSMCBubble::build_scopes() {
     Scope sc{i, int(scope_partners_.size()), 0, 1, 0, 0, 0};
     // V_s, less the parts beyond non-periodic box faces
     const double vs = scope_volume(x[i], radius[i]);
-    // scope fraction and Sauter mean diameter <d^3>/<d^2> (of i and its scope)
+    // scope fraction and Sauter mean diameter <d^3>/<d^2> (of i and its scope within Rs)
     double solid = 0, d2 = 4.0 * radius[i] * radius[i],
            d3 = 8.0 * radius[i] * radius[i] * radius[i];
     for (const uint64_t key : candidates_) {
       const int j = int(uint32_t(key));
+      scope_partners_.push_back(j);
+      if (list_radius > rs) {
+        const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+        if (!(dx * dx + dy * dy + dz * dz < rs * rs)) continue;
+      }
       const double r = radius[j];
       solid += 4.0 / 3.0 * M_PI * r * r * r;
       d2 += 4.0 * r * r;
       d3 += 8.0 * r * r * r;
-      scope_partners_.push_back(j);
     }
     sc.end = int(scope_partners_.size());
     const double phi = solid / vs, sauter = d3 / d2;
@@ -262,35 +328,50 @@ int FixDSMCBubble::count_substeps() {
   // 3.1 line 4), f_i = sum_j w_j |v_i - v_j| <= sqrt(W sum_j w_j |v_i - v_j|^2) (Cauchy-Schwarz,
   // w_j = pi d_ij^2 g_ij / V_s, W = sum w_j), which needs sums, not a root per partner: it
   // exceeds f_i by ~8% for Maxwellian velocities, so the sub-steps are a little shorter
-  double **v = atom->v;
+  double **v = atom->v, **x = atom->x;
   const double dt = update->dt;
   // a cheaper bound first, |v_i - v_j| <= |v_i| + max_j |v_j|, which settles n_i = 1 for most
   // bubbles of a dilute or slow system without visiting the partners
   const double vmax = fastest_speed();
   fastest_ = vmax;
+  // Algorithm 3.1 line 7: R_s^new = max(|v_i|, |v_ij|max) Delta t_p,i is how far i and its
+  // partners get in a sub-step; the seed's model keeps it within the scope Rs (every partner i
+  // could reach is in its scope) by shortening the sub-step, bounded by (|v_i| + max |v|) dt / n_i
+  // (the speeds' maximum over all ranks, so that n_i does not depend on the layout)
+  const double reach = uses_positions() ? 1.0 / pair_->scope() : 0.0;
+  double vmax_all = vmax;
+  if (uses_positions()) MPI_Allreduce(&vmax, &vmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
   int most = 1;
   for (auto &sc : scopes_) {
     const int i = sc.i;
     const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
-    if (sc.weight * (speed + vmax) * dt <= local_step_) {
+    const double n_reach = std::ceil((speed + vmax_all) * dt * reach);
+    if (sc.weight * (speed + vmax) * dt <= local_step_ && n_reach <= 1) {
       sc.substeps = 1;
       sc.dt_sub = dt;
       continue;
     }
-    double s1[3] = {0, 0, 0}, s2 = 0;
+    double s1[3] = {0, 0, 0}, s2 = 0, weight = sc.weight;
+    if (reach > 0) weight = 0;  // the seed's model: the partners within Rs now
     for (int k = sc.begin; k < sc.end; ++k) {
       const double w = scope_weights_[std::size_t(k)];
-      const double *vj = v[scope_partners_[std::size_t(k)]];
+      const int j = scope_partners_[std::size_t(k)];
+      if (reach > 0) {
+        const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+        if (!((dx * dx + dy * dy + dz * dz) * reach * reach < 1.0)) continue;
+        weight += w;
+      }
+      const double *vj = v[j];
       s1[0] += w * vj[0];
       s1[1] += w * vj[1];
       s1[2] += w * vj[2];
       s2 += w * (vj[0] * vj[0] + vj[1] * vj[1] + vj[2] * vj[2]);
     }
     const double *vi = v[i];
-    const double g2 = sc.weight * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]) -
+    const double g2 = weight * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]) -
                       2.0 * (vi[0] * s1[0] + vi[1] * s1[1] + vi[2] * s1[2]) + s2;
-    const double f = std::sqrt(std::max(0.0, sc.weight * g2));
-    const double n = std::ceil(f * dt / local_step_);
+    const double f = std::sqrt(std::max(0.0, weight * g2));
+    const double n = std::max(std::ceil(f * dt / local_step_), n_reach);
     sc.substeps = std::max(1, int(std::min(n, double(max_substeps_))));
     sc.dt_sub = dt / sc.substeps;
     most = std::max(most, sc.substeps);
@@ -325,8 +406,7 @@ void FixDSMCBubble::find_nearest() {
     const int i = sc.i;
     const double d = 2.0 * radius[i];
     const double rho = rmass[i] / (M_PI / 6.0 * d * d * d);
-    const bool low_stokes =
-        tau_liquid_ > 0 && rho * d * d / (18.0 * mu_liquid_ * tau_liquid_) < 1.0;
+    const bool low_stokes = nearest_on() && stokes_number(d, rho) < 1.0;
     if (!low_stokes && !(boundary_nearest_ && near_process_boundary(x[i]))) continue;
     int best = -1;
     double best2 = 0;
@@ -352,6 +432,11 @@ void FixDSMCBubble::propose(int round, int rounds) {
   r123::Philox4x32 rng;
   proposals_.clear();
   double **x = atom->x;
+  // positions at the end of this round: the end of the step less the way still to go with the
+  // present velocities (Algorithm 3.1 line 18; zero for the last round and the impact model)
+  const double back = time_left(round, rounds);
+  const double factor = acceptance_factor();
+  const double rs2 = pair_->scope() * pair_->scope();
   for (std::size_t s = 0; s < scopes_.size(); ++s) {
     const auto &sc = scopes_[s];
     // bubble i spreads its n_i sub-steps evenly over the rounds of this step
@@ -363,34 +448,53 @@ void FixDSMCBubble::propose(int round, int rounds) {
     const uint32_t lo = uint32_t(step), hi = uint32_t(uint64_t(step) >> 32);
     const auto r = rng({{lo, hi, uint32_t(2 * round), 0}}, key);
     // P_ij = N_s / V_s (pi d_ij^2 / 2) |g| g_ij dt_i with g_ij of Ma-Ahmadi (eq. 10) for one
-    // size and Santos et al. (eq. 11) across sizes, folded into the partner's weight; compared
-    // squared, so that the root is taken only for a collision. Most draws are rejected by the
-    // bound |g| <= |v_i| + max |v_j| before the partner is looked at; the bound never rejects
-    // a draw the exact test would accept, nor hides a new largest P_ij
+    // size and Santos et al. (eq. 11) across sizes, folded into the partner's weight; the
+    // acceptance is c P_ij, c the model's factor (acceptance_factor). Compared squared, so that
+    // the root is taken only for a collision. Most draws are rejected by the bound
+    // |g| <= |v_i| + max |v_j| before the partner is looked at; the bound never rejects a draw
+    // the exact test would accept, nor hides a new largest acceptance
     const double pfactor = 0.5 * double(nscope) * sc.dt_sub;
     const double u = u01(r.v[1]);
     const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
-    const double bound = pfactor * sc.weight_max * (speed + fastest_) * (1 + 1e-12);
+    const double bound = factor * pfactor * sc.weight_max * (speed + fastest_) * (1 + 1e-12);
     bool accepted = false;
     int j = -1;
-    double g[3] = {0, 0, 0}, g2 = 0;
+    double g[3] = {0, 0, 0}, g2 = 0, nc[3] = {0, 0, 0};
     if (u < bound || bound * bound > max_probability2_) {
       const std::size_t pick = std::size_t(sc.begin + int(u01(r.v[0]) * double(nscope)));
       j = scope_partners_[pick];
       for (int d = 0; d < 3; ++d) g[d] = v[i][d] - v[j][d];
       g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-      const double pscale = pfactor * scope_weights_[pick];
-      const double p2 = pscale * pscale * g2;
-      max_probability2_ = std::max(max_probability2_, p2);
-      accepted = g2 > 0 && u * u < p2;
+      const double pscale = factor * pfactor * scope_weights_[pick];
+      if (!uses_positions()) {
+        const double p2 = pscale * pscale * g2;
+        max_probability2_ = std::max(max_probability2_, p2);
+        accepted = g2 > 0 && u * u < p2;
+      } else {
+        // Algorithm 3.1 line 11: only a pair that approaches, (v_i - v_j).(r_i - r_j) < 0,
+        // collides, along its line of centres n (from i to j) at the end of this round
+        // (a partner of the Verlet list beyond Rs now is not in the scope: refused)
+        for (int d = 0; d < 3; ++d) nc[d] = x[j][d] - x[i][d] + g[d] * back;
+        const double gn = g[0] * nc[0] + g[1] * nc[1] + g[2] * nc[2];  // |r| (g.n)
+        const double r2 = nc[0] * nc[0] + nc[1] * nc[1] + nc[2] * nc[2];
+        const double p2 = pscale * pscale * g2;
+        max_probability2_ = std::max(max_probability2_, p2);
+        accepted = gn > 0 && r2 < rs2 && u * u < p2;
+        if (accepted) {
+          const double len = std::sqrt(r2);
+          for (double &c : nc) c /= len;
+        }
+      }
     }
     if (!accepted) {
       // Algorithm 3.1 lines 13-14: the nearest neighbour, if it overlaps and approaches, along
       // the line of centres; through the same conflict resolution as the random partners
       if (nearest_.empty() || nearest_[s] < 0) continue;
       const int jn = scope_partners_[std::size_t(nearest_[s])];
-      double nn[3] = {x[jn][0] - x[i][0], x[jn][1] - x[i][1], x[jn][2] - x[i][2]};
+      double nn[3];
+      for (int d = 0; d < 3; ++d) nn[d] = x[jn][d] - x[i][d] + (v[i][d] - v[jn][d]) * back;
       const double len = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+      if (!(len > 0)) continue;
       for (double &c : nn) c /= len;
       const double gn = (v[i][0] - v[jn][0]) * nn[0] + (v[i][1] - v[jn][1]) * nn[1] +
                         (v[i][2] - v[jn][2]) * nn[2];
@@ -400,32 +504,37 @@ void FixDSMCBubble::propose(int round, int rounds) {
       proposals_.push_back(Proposal{i, jn, prio, {nn[0], nn[1], nn[2]}, true});
       continue;
     }
-    const double gm = std::sqrt(g2);
     const auto r2 = rng({{lo, hi, uint32_t(2 * round + 1), 0}}, key);
-    // the collision normal: for hard spheres, cos(n, g) has density 2 mu on (0, 1]
-    const double mu = std::sqrt(u01(r.v[2])), sn = std::sqrt(std::max(0.0, 1.0 - mu * mu));
-    const double az = 2.0 * M_PI * u01(r.v[3]);
-    const double gh[3] = {g[0] / gm, g[1] / gm, g[2] / gm};
-    double a[3] = {0, 0, 0};
-    a[std::fabs(gh[0]) < 0.9 ? 0 : 1] = 1.0;
-    double e1[3] = {a[1] * gh[2] - a[2] * gh[1], a[2] * gh[0] - a[0] * gh[2],
-                    a[0] * gh[1] - a[1] * gh[0]};
-    const double e1n = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-    for (double &c : e1) c /= e1n;
-    const double e2[3] = {gh[1] * e1[2] - gh[2] * e1[1], gh[2] * e1[0] - gh[0] * e1[2],
-                          gh[0] * e1[1] - gh[1] * e1[0]};
     // priority: 31 random bits above the low 22 bits of the id, exact in a double, so equal
     // priorities need equal draws and ids equal modulo 2^22
     const double prio = double(r2.v[0] >> 1) * 4194304.0 + double(uint64_t(tag[i]) & 4194303u);
-    Proposal prop{i, j, prio, {0, 0, 0}, false};
-    for (int d = 0; d < 3; ++d)
-      prop.n[d] = mu * gh[d] + sn * (std::cos(az) * e1[d] + std::sin(az) * e2[d]);
+    Proposal prop{i, j, prio, {nc[0], nc[1], nc[2]}, false};
+    if (!uses_positions()) {
+      // the collision normal: for hard spheres, cos(n, g) has density 2 mu on (0, 1]
+      const double gm = std::sqrt(g2);
+      const double mu = std::sqrt(u01(r.v[2])), sn = std::sqrt(std::max(0.0, 1.0 - mu * mu));
+      const double az = 2.0 * M_PI * u01(r.v[3]);
+      const double gh[3] = {g[0] / gm, g[1] / gm, g[2] / gm};
+      double a[3] = {0, 0, 0};
+      a[std::fabs(gh[0]) < 0.9 ? 0 : 1] = 1.0;
+      double e1[3] = {a[1] * gh[2] - a[2] * gh[1], a[2] * gh[0] - a[0] * gh[2],
+                      a[0] * gh[1] - a[1] * gh[0]};
+      const double e1n = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+      for (double &c : e1) c /= e1n;
+      const double e2[3] = {gh[1] * e1[2] - gh[2] * e1[1], gh[2] * e1[0] - gh[0] * e1[2],
+                            gh[0] * e1[1] - gh[1] * e1[0]};
+      for (int d = 0; d < 3; ++d)
+        prop.n[d] = mu * gh[d] + sn * (std::cos(az) * e1[d] + std::sin(az) * e2[d]);
+    }
     proposals_.push_back(prop);
   }
 }
 
-void FixDSMCBubble::resolve() {
+void FixDSMCBubble::resolve(int round, int rounds) {
   double **v = atom->v;
+  double **x = atom->x;
+  // a collision of this round moves the pair with its new velocities for the rest of the step
+  shift_ = time_left(round, rounds);
   const double *rmass = atom->rmass;
   const int *type = atom->type;
   const int nall = atom->nlocal + atom->nghost;
@@ -476,8 +585,12 @@ void FixDSMCBubble::resolve() {
                                         pair_->restitution(type[p.i], type[p.j]), p.n, v[p.i],
                                         v[p.j], dvi, dvj);
       for (int d = 0; d < 3; ++d) v[p.i][d] += dvi[d];
+      if (shift_ != 0)
+        for (int d = 0; d < 3; ++d) x[p.i][d] += dvi[d] * shift_;
       if (p.j < atom->nlocal) {
         for (int d = 0; d < 3; ++d) v[p.j][d] += dvj[d];
+        if (shift_ != 0)
+          for (int d = 0; d < 3; ++d) x[p.j][d] += dvj[d] * shift_;
       } else {
         for (int d = 0; d < 3; ++d) impulse_[std::size_t(4 * p.j + d)] = dvj[d];
         remote_partners_ += 1;
@@ -500,6 +613,8 @@ void FixDSMCBubble::resolve() {
       for (int q = 0; q < atom->nlocal; q++) {
         double *dv = &impulse_[std::size_t(4 * q)];
         for (int d = 0; d < 3; ++d) v[q][d] += dv[d];
+        if (shift_ != 0)
+          for (int d = 0; d < 3; ++d) x[q][d] += dv[d] * shift_;
         // at most one collision per bubble and pass, so the rank tag is that of its partner
         if (boundary_momentum_ && dv[3] > 0) {
           const auto a = std::size_t(dv[3]) - 1;
@@ -517,13 +632,30 @@ void FixDSMCBubble::resolve() {
       for (const auto &p : proposals_) best_[std::size_t(p.i)] = best_[std::size_t(p.j)] = -1.0;
     }
     // ghosts take the new velocities for the next pass or round
+    // (and the positions, when this round moved them)
     exchange_ = Exchange::velocity;
-    comm->forward_comm_fix(this, 3);
+    comm->forward_comm_fix(this, shift_ != 0 ? 6 : 3);
     proposals_.swap(pending_);
   }
 }
 
-int FixDSMCBubble::pack_forward_comm(int n, int *list, double *buf, int, int *) {
+int FixDSMCBubble::pack_forward_comm(int n, int *list, double *buf, int pbc_flag, int *pbc) {
+  if (exchange_ == Exchange::velocity && shift_ != 0) {
+    // positions as LAMMPS's own communication sends them (orthogonal box: + the image shift)
+    double **v = atom->v, **x = atom->x;
+    double shift[3] = {0, 0, 0};
+    if (pbc_flag) {
+      shift[0] = pbc[0] * domain->xprd;
+      shift[1] = pbc[1] * domain->yprd;
+      shift[2] = pbc[2] * domain->zprd;
+    }
+    for (int q = 0; q < n; q++)
+      for (int d = 0; d < 3; ++d) {
+        buf[6 * q + d] = v[list[q]][d];
+        buf[6 * q + 3 + d] = x[list[q]][d] + shift[d];
+      }
+    return 6 * n;
+  }
   if (exchange_ == Exchange::velocity) {
     double **v = atom->v;
     for (int q = 0; q < n; q++)
@@ -536,6 +668,15 @@ int FixDSMCBubble::pack_forward_comm(int n, int *list, double *buf, int, int *) 
 }
 
 void FixDSMCBubble::unpack_forward_comm(int n, int first, double *buf) {
+  if (exchange_ == Exchange::velocity && shift_ != 0) {
+    double **v = atom->v, **x = atom->x;
+    for (int q = 0; q < n; q++)
+      for (int d = 0; d < 3; ++d) {
+        v[first + q][d] = buf[6 * q + d];
+        x[first + q][d] = buf[6 * q + 3 + d];
+      }
+    return;
+  }
   if (exchange_ == Exchange::velocity) {
     double **v = atom->v;
     for (int q = 0; q < n; q++)

@@ -1,10 +1,12 @@
 /* -*- c++ -*- ----------------------------------------------------------
    bubbly: fix dsmc/bubble -- stochastic hard-sphere collisions of bubbles by DSMC
    (seed §3.3, Algorithm 3.1): every bubble draws one partner from its searching scope and
-   collides with probability P_ij (kinetics.h), with Ma-Ahmadi's g0 from the scope's fraction.
-   A bubble takes part in at most one collision per step (conflicts resolved by priority
-   across ranks), so that pairs straddling a sub-domain boundary conserve momentum, and for
-   e = 1 energy, to round-off.
+   collides with probability P_ij (kinetics.h), with Ma-Ahmadi's g0 from the scope's fraction;
+   by default as Algorithm 3.1 writes it (approach test on the positions, impulse along the
+   line of centres, positions updated within the step, nearest-neighbour collisions for
+   St < 1). A bubble takes part in at most one collision per pass (conflicts resolved by
+   priority across ranks), so that pairs straddling a sub-domain boundary conserve momentum,
+   and for e = 1 energy, to round-off.
 ------------------------------------------------------------------------- */
 #ifdef FIX_CLASS
 // clang-format off
@@ -48,6 +50,17 @@ class FixDSMCBubble : public Fix {
   };
   // what the forward/reverse communications of this fix carry
   enum class Exchange { priority, impulse, velocity, owner };
+  // collision MODEL: seed (Algorithm 3.1 lines 10-12: approach test on the positions, impulse
+  // along the line of centres, acceptance 2 P_ij), impact (no positions: a normal drawn from
+  // the hard-sphere impact distribution). doc/fix_dsmc_bubble.md derives the factor 2
+  enum class Model { seed, impact };
+  Model model_ = Model::seed;
+  bool uses_positions() const { return model_ != Model::impact; }
+  // the largest factor of the acceptance over N_s/V_s (pi d_ij^2 / 2) |g| g_ij dt
+  double acceptance_factor() const;
+  // the time left in the step after round k of R, over which a collision of that round moves
+  // the pair with its new velocities (Algorithm 3.1 line 18)
+  double time_left(int round, int rounds) const;
   unsigned seed_ = 0;
   double local_step_ = 1.0 / 3.0;  // Delta t_p,i = local_step / f_i (Algorithm 3.1 line 6)
   int max_substeps_ = 1000;
@@ -60,10 +73,17 @@ class FixDSMCBubble : public Fix {
   double dropped_ = 0;             // deferred proposals no longer approaching when their turn came
   double nearest_collisions_ = 0;  // of collisions_, nearest-neighbour ones
 
-  // nearest_neighbour TAU_L MU_L: for bubbles of Stokes number rho d^2 / (18 mu tau_l) < 1, a
-  // rejected random partner is replaced by the nearest one of the scope if they overlap and
-  // approach (Algorithm 3.1 lines 13-14)
-  double tau_liquid_ = 0, mu_liquid_ = 0;  // 0: off
+  // nearest_neighbour auto|off|TAU_L MU_L: for bubbles of Stokes number St < 1, a rejected
+  // random partner is replaced by the nearest one of the scope if they overlap and approach
+  // (Algorithm 3.1 lines 13-14). auto (default): St of fix bubble/forces (its liquid and
+  // closures), off without one; TAU_L MU_L (dry runs): St = rho d^2 / (18 MU_L TAU_L)
+  enum class Nearest { automatic, off, given };
+  Nearest nearest_mode_ = Nearest::automatic;
+  double tau_liquid_ = 0, mu_liquid_ = 0;  // given
+  class FixBubbleForces *forces_ = nullptr;
+  double stokes_d_ = -1, stokes_rho_ = -1, stokes_ = 0;  // the last St asked for, cached
+  bool nearest_on() const;
+  double stokes_number(double d, double rho);
   std::vector<int> nearest_;  // per scope: the nearest partner (index in scope_partners_) if
                               // the bubble's St < 1 and they overlap, else -1; this step
   void find_nearest();
@@ -94,7 +114,8 @@ class FixDSMCBubble : public Fix {
   double fastest_ = 0;  // the largest bubble speed at the start of the round
   double scope_volume(const double *xi, double radius) const;
   void propose(int round, int rounds);
-  void resolve();
+  void resolve(int round, int rounds);
+  double shift_ = 0;  // time_left of the round being resolved (positions move by dv * shift_)
 
   std::vector<Proposal> proposals_, pending_;
   std::vector<double> pair_collisions_;  // this rank, per type pair I <= J

@@ -101,9 +101,10 @@ double PairDSMCBubble::init_one(int i, int j) {
   return cut_global;
 }
 
-void PairDSMCBubble::bin_atoms(int groupbit) {
-  // cells of at least Rs / 2, stretched to fill the bounding box of the binned atoms; coarser
+void PairDSMCBubble::bin_atoms(int groupbit, double radius) {
+  // cells of at least R / 2, stretched to fill the bounding box of the binned atoms; coarser
   // when the box is so dilute that the cells would outnumber the atoms by far
+  radius_ = radius > 0 ? radius : cut_global;
   static_assert(sizeof(tagint) <= 4, "scope keys hold the id in 32 bits (LAMMPS_SMALLBIG)");
   double **x = atom->x;
   const int *mask = atom->mask;
@@ -118,7 +119,7 @@ void PairDSMCBubble::bin_atoms(int groupbit) {
       hi[d] = std::max(hi[d], x[q][d]);
     }
   }
-  double target = 0.5 * cut_global;
+  double target = 0.5 * radius_;
   if (nbinned > 0) {
     double volume = 1;
     for (int d = 0; d < 3; ++d) volume *= std::max(hi[d] - lo[d], target);
@@ -136,14 +137,14 @@ void PairDSMCBubble::bin_atoms(int groupbit) {
     bin_lo_[d] = lo[d];
     bin_size_[d] = extent > 0 ? extent / nbins_[d] : target;
     if (bin_size_[d] < target) bin_size_[d] = target;  // rounding: never below Rs / 2
-    reach_[d] = int(std::ceil(cut_global / bin_size_[d]));
+    reach_[d] = int(std::ceil(radius_ / bin_size_[d]));
     total *= nbins_[d];
   }
-  // the rows of cells (dy, dz) and their reach in x whose nearest points can lie within Rs of
+  // the rows of cells (dy, dz) and their reach in x whose nearest points can lie within R of
   // a point of the centre cell: the gap along d between cells k apart is (|k| - 1) h_d
   auto gap = [&](int d, int k) { return std::max(0, std::abs(k) - 1) * bin_size_[d]; };
   // (with a margin: an atom on a cell face may be binned to either side by rounding)
-  const double rs2 = cut_global * cut_global * (1 + 1e-9);
+  const double rs2 = radius_ * radius_ * (1 + 1e-9);
   stencil_rows_.clear();
   for (int dz = -reach_[2]; dz <= reach_[2]; ++dz)
     for (int dy = -reach_[1]; dy <= reach_[1]; ++dy) {
@@ -184,7 +185,7 @@ void PairDSMCBubble::scope_of(int i, std::vector<uint64_t> &keys) const {
   // the stencil rows of i's cell: for each (y, z) row, one contiguous range of binned atoms
   const double *xi = atom->x[i];
   const tagint ti = atom->tag[i];
-  const double rs2 = cut_global * cut_global;
+  const double rs2 = radius_ * radius_;
   int b[3];
   for (int d = 0; d < 3; ++d)
     b[d] = std::min(nbins_[d] - 1, std::max(0, int((xi[d] - bin_lo_[d]) / bin_size_[d])));

@@ -33,10 +33,13 @@ class PairDSMCBubble : public Pair {
   double scope() const { return cut_global; }  // searching-scope radius R_s, m
   double restitution(int i, int j) const { return e_[i][j]; }
 
-  // Bins the local and ghost atoms of a group (counting sort on cells of at least Rs / 2) for
-  // scope_of(); call after every reneighbouring, while the atom indices stay valid.
-  void bin_atoms(int groupbit);
-  // The partners of local atom i within Rs (not i itself, nor its periodic images), as keys
+  // Bins the local and ghost atoms of a group (counting sort on cells of at least R / 2) for
+  // scope_of(); call after every reneighbouring, while the atom indices stay valid. R is the
+  // radius of the lists scope_of() returns: Rs by default, Rs + skin for a Verlet list whose
+  // partners stay complete within Rs until the next reneighbouring (fix dsmc/bubble's seed
+  // model); at most Rs + skin, the ghost cut-off.
+  void bin_atoms(int groupbit, double radius = -1);
+  // The partners of local atom i within R (not i itself, nor its periodic images), as keys
   // id << 32 | index sorted ascending, i.e. in id order, whatever the rank layout.
   void scope_of(int i, std::vector<uint64_t> &keys) const;
   // the local and ghost atoms binned, in bin order: visiting the scopes in this order keeps
@@ -47,6 +50,7 @@ class PairDSMCBubble : public Pair {
  private:
   void allocate();
   double cut_global = 0;
+  double radius_ = 0;  // of the lists of the last bin_atoms()
   double **e_ = nullptr;
 
   // the bins of bin_atoms(): x fastest, so that the cells of one row are one range of atoms

@@ -198,27 +198,39 @@ function(bubbly_dsmc_check name)
                    --case ${PROJECT_SOURCE_DIR}/cases/kinetic-box/in.kinetic-box ${ARGN})
   set_tests_properties(${name} PROPERTIES LABELS "regression" TIMEOUT 600)
 endfunction()
-bubbly_dsmc_check(dsmc_enskog_collision_frequency frequency --phi 0.01 0.05 0.1 0.2 0.3 --report 0.4)
-bubbly_dsmc_check(dsmc_haff_cooling --N 4000 haff --e 0.8 --phi 0.05)
+# the impact model (a hard-sphere impact normal, no positions) against kinetic theory
+bubbly_dsmc_check(dsmc_enskog_collision_frequency --model impact frequency --phi 0.01 0.05 0.1 0.2 0.3 --report 0.4)
+bubbly_dsmc_check(dsmc_haff_cooling --model impact --N 4000 haff --e 0.8 --phi 0.05)
 # the same on uneven layouts: pairs across sub-domain boundaries conserve to round-off too
-bubbly_dsmc_check(dsmc_enskog_3_ranks --ranks 3 frequency --phi 0.1 0.3 --report)
+bubbly_dsmc_check(dsmc_enskog_3_ranks --model impact --ranks 3 frequency --phi 0.1 0.3 --report)
 # one collision per bubble per step on average: the local collision step of Algorithm 3.1
 # splits the step into ~3 f dt sub-steps
-bubbly_dsmc_check(dsmc_local_step_2_ranks --ranks 2 --steps 8 frequency --phi 0.1 0.3 --report --fdt 1.0)
-bubbly_dsmc_check(dsmc_haff_cooling_2_ranks --ranks 2 --N 4000 haff --e 0.8 --phi 0.05)
+bubbly_dsmc_check(dsmc_local_step_2_ranks --model impact --ranks 2 --steps 8 frequency --phi 0.1 0.3 --report --fdt 1.0)
+bubbly_dsmc_check(dsmc_haff_cooling_2_ranks --model impact --ranks 2 --N 4000 haff --e 0.8 --phi 0.05)
+# the seed's model (Algorithm 3.1, the default): its factor 2 for the approach test gives
+# Enskog's rate while positions and velocities are uncorrelated (the first steps of a random
+# start, 10^5 bubbles); later the receding pairs its collisions leave lower it (reported, with
+# energy and momentum asserted to round-off; doc/fix_dsmc_bubble.md)
+bubbly_dsmc_check(dsmc_seed_enskog_initial --N 100000 --steps 2 frequency --phi 0.01 0.1 0.3 --report 0.4)
+bubbly_dsmc_check(dsmc_seed_enskog_steady frequency --phi --report 0.01 0.1 0.3)
+bubbly_dsmc_check(dsmc_seed_substeps_3_ranks --ranks 3 --steps 8 frequency --phi --report 0.1 0.3 --fdt 1.0)
 bubbly_dsmc_check(dsmc_bitwise_across_layouts --steps 200 bitwise --layouts 1 2 3 4)
-bubbly_dsmc_check(dsmc_binary_mixture_santos mixture --phi 0.1 --x2 0.3)
+# positions moved within the step (several rounds at f dt = 1) stay bitwise across layouts
+bubbly_dsmc_check(dsmc_seed_bitwise_substeps --steps 12 bitwise --layouts 1 2 3 --fdt 1.0)
+bubbly_dsmc_check(dsmc_impact_bitwise_across_layouts --model impact --steps 200 bitwise --layouts 1 3)
+bubbly_dsmc_check(dsmc_binary_mixture_santos --model impact mixture --phi 0.1 --x2 0.3)
 # nearest-neighbour collisions for St < 1 (Algorithm 3.1 lines 13-14) through the same
 # proposals and priorities: still bitwise across layouts (a prime included), momentum to round-off
 bubbly_dsmc_check(dsmc_nearest_neighbour_bitwise --steps 200 bitwise --layouts 1 2 3 5 --nn 1.0)
 # the seed's nearest-neighbour collisions near process boundaries (§4.4.2), opt-in
 bubbly_dsmc_check(dsmc_boundary_nearest --steps 200 boundary-nearest --layouts 2 3)
 bubbly_dsmc_check(dsmc_anisotropic_relaxation --steps 1000 relax --aniso 2)
-bubbly_dsmc_check(dsmc_binary_mixture_santos_2_ranks --ranks 2 mixture --phi 0.1 --x2 0.3)
+bubbly_dsmc_check(dsmc_binary_mixture_santos_2_ranks --model impact --ranks 2 mixture --phi 0.1 --x2 0.3)
 # closed box with hard walls: rate, wall pressure, energy
-bubbly_dsmc_check(dsmc_closed_box_walls --steps 800 walls)
-bubbly_dsmc_check(dsmc_closed_box_walls_3_ranks --ranks 3 --steps 800 walls)
+bubbly_dsmc_check(dsmc_closed_box_walls --model impact --steps 800 walls)
+bubbly_dsmc_check(dsmc_closed_box_walls_3_ranks --model impact --ranks 3 --steps 800 walls)
 set_tests_properties(dsmc_enskog_3_ranks dsmc_local_step_2_ranks dsmc_haff_cooling_2_ranks dsmc_bitwise_across_layouts
+                     dsmc_seed_substeps_3_ranks dsmc_seed_bitwise_substeps dsmc_impact_bitwise_across_layouts
                      dsmc_binary_mixture_santos_2_ranks dsmc_closed_box_walls_3_ranks dsmc_nearest_neighbour_bitwise
                      dsmc_boundary_nearest PROPERTIES LABELS "mpi;regression")
 

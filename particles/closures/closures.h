@@ -252,4 +252,21 @@ inline TerminalRise terminal_velocity(double d, double rho_l, double rho_g, doub
   return {U, Re, Eo, drag_coefficient_tomiyama(Re, Eo, variant)};
 }
 
+// ---- Stokes number of a bubble (Algorithm 3.1 line 13) -----------------------------------------
+
+// St = tau_bub / tau_l of a bubble rising at its terminal velocity U_T: tau_bub = m_eff U_T /
+// F_B is the time its net buoyancy F_B = (rho_l - rho_g) g V takes to bring its effective mass
+// m_eff = (rho_g + Cvm rho_l) V (gas and virtual mass) to U_T, i.e. its drag response time
+// m_eff U_T / F_D at terminal rise; tau_l = d / U_T is the time the liquid takes to pass it. So
+//   St = (rho_g + Cvm rho_l) U_T^2 / ((rho_l - rho_g) g d) = 4 (rho_g / rho_l + Cvm) / (3 C_D),
+// which depends on the bubble and liquid properties only (4 mm air in water, pure Tomiyama drag:
+// C_D = 0.933 on the Eotvos branch, St = 0.716 < 1: the bubbles follow the liquid, and their
+// velocities are correlated with their neighbours', which random DSMC partners do not see).
+inline double bubble_stokes_number(double d, double rho_l, double rho_g, double mu_l, double sigma,
+                                   double g, DragVariant variant = DragVariant::pure,
+                                   double Cvm = kVirtualMassCoefficient) {
+  const double U = terminal_velocity(d, rho_l, rho_g, mu_l, sigma, g, variant).velocity;
+  return (rho_g + Cvm * rho_l) * U * U / ((rho_l - rho_g) * g * d);
+}
+
 }  // namespace bubbly::closures

@@ -21,7 +21,7 @@ ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIR
 
 def run(args, ranks, cwd=None, **knobs):
     cmd = ["mpirun", "--oversubscribe", "-np", str(ranks), args.lmp, "-in", os.path.abspath(args.case),
-           "-log", "none", "-var", "plugin", os.path.abspath(args.plugin)]
+           "-log", "none", "-var", "plugin", os.path.abspath(args.plugin), "-var", "model", args.model]
     for k, v in knobs.items():
         cmd += ["-var", k, str(v)]
     p = subprocess.run(cmd, env=ENV, cwd=cwd or tempfile.gettempdir(), stdout=subprocess.PIPE,
@@ -174,7 +174,7 @@ def walls(args):
 
 def frequency(args):
     ok = True
-    print("%d rank(s)" % args.ranks)
+    print("%d rank(s), collision model %s" % (args.ranks, args.model))
     print("f dt = %g, local step %g of the mean free time" % (args.fdt, args.ls))
     print("%-6s %10s %10s %10s %8s %10s %6s %4s %8s %10s %10s" % ("phi", "collisions", "f", "Enskog f", "ratio",
                                                                 "stat.err", "maxP", "n_i", "deferred", "d theta",
@@ -206,6 +206,15 @@ def frequency(args):
     return 0 if ok else 1
 
 
+# Energy a collision dissipates, over the hard-sphere value (1 - e^2) m <(g.n)^2> / 4 with the
+# impact density ~ g.n on the approaching hemisphere (<cos^2> = 1/2). The seed's Algorithm 3.1
+# accepts an approaching pair at a rate ~ |g| whatever its normal, so with isotropic relative
+# positions the normal is uniform on that hemisphere: <cos^2> = 1/3, two thirds of the
+# dissipation, and Haff's t0 is 3/2 as long (doc/fix_dsmc_bubble.md). impact draws the
+# hard-sphere kernel.
+HAFF_KERNEL = {"seed": 2.0 / 3.0, "impact": 1.0}
+
+
 def haff(args):
     e, phi = args.e, args.phi[0]
     # t0 = 6 / ((1 - e^2) f0); run 10 t0 at f0 dt = fdt
@@ -219,7 +228,9 @@ def haff(args):
     f0 = float(re.search(r"Enskog f (\S+) 1/s dt (\S+)", out).group(1))
     dt = float(re.search(r"Enskog f (\S+) 1/s dt (\S+)", out).group(2))
     theta0 = 1e-4
-    t0 = 6 / ((1 - e * e) * f0)
+    t0 = 6 / ((1 - e * e) * f0 * HAFF_KERNEL[args.model])
+    print("collision model %s: dissipation per collision %.4g of the hard-sphere value" % (args.model,
+                                                                                       HAFF_KERNEL[args.model]))
     rows = []
     for line in out.splitlines():
         parts = line.split()
@@ -313,7 +324,7 @@ def bitwise(args):
     digests = {}
     for r in args.layouts:
         res = result(run(args, r, cwd=work, read=1, dump=1, N=args.N, steps=args.steps, seed=args.seed,
-                         nn=args.nn))
+                         nn=args.nn, fdt=args.fdt))
         with open(os.path.join(work, "kinetic-box.velocities"), "rb") as f:
             data = f.read()
         import hashlib
@@ -373,9 +384,11 @@ def main():
     ap.add_argument("--steps", type=int, default=400)
     ap.add_argument("--seed", type=int, default=12345)
     ap.add_argument("--tolerance", type=float, default=0.05)
+    ap.add_argument("--model", default="seed", choices=sorted(HAFF_KERNEL),
+                    help="collision model of fix dsmc/bubble (default seed: Algorithm 3.1)")
     sub = ap.add_subparsers(dest="what", required=True)
     f = sub.add_parser("frequency")
-    f.add_argument("--phi", type=float, nargs="+", default=[0.01, 0.05, 0.1, 0.2, 0.3])
+    f.add_argument("--phi", type=float, nargs="*", default=[0.01, 0.05, 0.1, 0.2, 0.3])
     f.add_argument("--report", type=float, nargs="*", default=[0.4], help="reported, not checked")
     f.add_argument("--fdt", type=float, default=0.02, help="f_Enskog * dt: collisions per bubble per step")
     f.add_argument("--ls", type=float, default=1.0 / 3.0, help="local_step of fix dsmc/bubble")
@@ -394,6 +407,7 @@ def main():
     b = sub.add_parser("bitwise")
     b.add_argument("--layouts", type=int, nargs="+", default=[1, 2, 3, 4])
     b.add_argument("--nn", type=float, default=0, help="nearest_neighbour with this tau_l (0: off)")
+    b.add_argument("--fdt", type=float, default=0.02, help="f_Enskog * dt (above 1/3: sub-steps)")
     bn = sub.add_parser("boundary-nearest")
     bn.add_argument("--layouts", type=int, nargs="+", default=[2, 3])
     args = ap.parse_args()

@@ -132,6 +132,21 @@ TEST(ClosureDrag, TerminalVelocityOfA4mmAirBubbleInWater) {
   EXPECT_NEAR(s.drag_coefficient, Cd, 1e-12 * Cd);
 }
 
+TEST(ClosureStokes, BubbleStokesNumberOfA4mmAirBubbleInWater) {
+  // St = 4 (rho_g / rho_l + Cvm) / (3 C_D) with C_D = 0.932845 at terminal rise (test above):
+  // 4 (0.001 + 0.5) / 2.798535 = 0.716089; and the same from its definition through U_T
+  const double st = bubble_stokes_number(d, rho_l, rho_g, mu_l, sigma, g, DragVariant::pure);
+  EXPECT_NEAR(st, 4.0 * (rho_g / rho_l + 0.5) / (3.0 * 0.932845), 1e-6);
+  EXPECT_NEAR(st, 0.716089, 2e-6);
+  const double U = terminal_velocity(d, rho_l, rho_g, mu_l, sigma, g).velocity;
+  EXPECT_NEAR(st, (rho_g + 0.5 * rho_l) * U * U / ((rho_l - rho_g) * g * d), 1e-12);
+  // a 1 mm bubble is nearly spherical and inertial on its own scale: C_D on the viscous branch
+  // 48/Re is small, U_T large for its size, St > 1 (no nearest-neighbour collisions)
+  EXPECT_GT(bubble_stokes_number(1e-3, rho_l, rho_g, mu_l, sigma, g), 1.0);
+  // without virtual mass the gas alone has almost no inertia
+  EXPECT_LT(bubble_stokes_number(d, rho_l, rho_g, mu_l, sigma, g, DragVariant::pure, 0.0), 0.01);
+}
+
 TEST(ClosureLift, TomiyamaHandComputedValues) {
   // Eo_d < 4: Re = 1: 0.288 tanh(0.121) = 0.288 * 0.1204136 = 0.0346789 < f(2) = 0.378
   //   f(2) = 0.00105*8 - 0.0159*4 - 0.0204*2 + 0.474 = 0.0084 - 0.0636 - 0.0408 + 0.474 = 0.378
