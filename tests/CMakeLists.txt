@@ -213,6 +213,9 @@ bubbly_dsmc_check(dsmc_haff_cooling_2_ranks --model impact --ranks 2 --N 4000 ha
 # energy and momentum asserted to round-off; doc/fix_dsmc_bubble.md)
 bubbly_dsmc_check(dsmc_seed_enskog_initial --N 100000 --steps 2 frequency --phi 0.01 0.1 0.3 --report 0.4)
 bubbly_dsmc_check(dsmc_seed_enskog_steady frequency --phi --report 0.01 0.1 0.3)
+# its normals are uniform on the approaching hemisphere (2/3 of the hard-sphere dissipation per
+# collision): Haff's law with t0 3/2 as long; the 10% bound leaves room for the ~5% lower rate
+bubbly_dsmc_check(dsmc_seed_haff_cooling --tolerance 0.10 --N 4000 haff --e 0.8 --phi 0.05)
 bubbly_dsmc_check(dsmc_seed_substeps_3_ranks --ranks 3 --steps 8 frequency --phi --report 0.1 0.3 --fdt 1.0)
 bubbly_dsmc_check(dsmc_bitwise_across_layouts --steps 200 bitwise --layouts 1 2 3 4)
 # positions moved within the step (several rounds at f dt = 1) stay bitwise across layouts

@@ -414,9 +414,23 @@ Case read_case(const std::string &path, const std::vector<std::string> &override
   c.coupling.fields_in =
       fields("fields_in", {"bubble_volume:1", "phi:3"}, "cell fields received from the bubbles");
 
+  // how the liquid takes the gas's share of the pressure gradient (docs/case-file.md, "Coupled
+  // runs"): implicit (projection: stable at any gas fraction, no guard needed) or lagged
+  // through the bubbles' reaction (SIMPLE's only choice: it needs the guard above 0.5)
+  const bool simple = c.solver.scheme == "simple";
+  c.coupling.gas_pressure = in.choice(
+      "coupling", "gas_pressure", simple ? "lagged" : "implicit", {"implicit", "lagged"},
+      "the liquid takes the gas's share of the pressure increment implicitly, or lagged one "
+      "flow step through the bubbles' reaction");
+  if (simple && c.coupling.gas_pressure == "implicit")
+    in.fail("coupling", "gas_pressure",
+            "\"implicit\" needs [solver] scheme = \"projection\"; SIMPLE takes \"lagged\" "
+            "with [coupling] min_liquid_fraction >= 0.5");
+  const bool lagged = c.coupling.gas_pressure == "lagged";
   c.coupling.min_liquid_fraction =
-      in.real("coupling", "min_liquid_fraction", 0.55, Bounds{0.0, 1.0, true},
-              "the bubbles' liquid fraction is kept at or above this (dense-region guard)");
+      in.real("coupling", "min_liquid_fraction", lagged ? 0.55 : 0.0, Bounds{0.0, 1.0, false},
+              "the bubbles' liquid fraction is kept at or above this (dense-region guard; it "
+              "removes gas from eps_l and says so: only for gas_pressure = \"lagged\")");
 
   c.selftest.enabled = in.boolean("selftest", "enabled", false, "coupling self-test mode");
   c.selftest.atoms = in.integer("selftest", "atoms", 0, Bounds::at_least(0),

@@ -70,12 +70,17 @@ struct Case {
     int substeps = 1;
     int halo = 1;
     double watchdog = 120;
-    // dense-region guard (seed §3.2 b): eps_l from the bubbles is kept at or above this
-    // Above 0.5 for stability: the bubbles' reaction is lagged one flow step, and for light
-    // bubbles it is about -eps_g grad p^n, so against the implicit -eps_l grad p^{n+1} a
-    // pressure oscillation grows by eps_g / eps_l per step (0.82 at 0.55). With 0.3 the 5 mm
-    // T1 column diverged at t = 1.73 s where gas piled up under a slit (docs/case-file.md).
-    double min_liquid_fraction = 0.55;
+    // the gas's share of the pressure increment: "implicit" (projection: the liquid takes it
+    // with weight 1 in the projection, stable at any gas fraction) or "lagged" (through the
+    // bubbles' reaction one flow step later, seed eq. 4 as written; SIMPLE's only choice)
+    std::string gas_pressure = "implicit";
+    // dense-region guard, needed with "lagged" only (default 0.55 there, 0 = off otherwise):
+    // eps_l from the bubbles is kept at or above this. The lagged reaction of light bubbles is
+    // about -eps_g grad p^n, so against the implicit -eps_l grad p^{n+1} a pressure oscillation
+    // grows by eps_g / eps_l per step (0.82 at 0.55). With 0.3 the 5 mm T1 column diverged at
+    // t = 1.73 s where gas piled up under a slit (docs/case-file.md). It removes gas from eps_l
+    // (reported in the log).
+    double min_liquid_fraction = 0.0;
     std::vector<coupler::FieldSpec> fields_out, fields_in;
   } coupling;
   struct SelfTest {

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 #include <string>
 
 namespace bubbly::flow {
@@ -130,6 +132,16 @@ DepositReport CouplingFields::apply(const coupler::FixedArray &deposits, Project
     local[0] += gas;
     rep.max_gas_fraction = std::max(rep.max_gas_fraction, gas / volume);
     double eps = 1.0 - gas / volume;
+    if (!(eps > 0) && floor <= 0) {
+      // the gas fills the cell: the liquid equations have no liquid to act on there
+      char m[300];
+      std::snprintf(m, sizeof m,
+                    "the bubbles' gas fills cell (%d, %d, %d) (gas fraction %.4g >= 1): "
+                    "over-packed beyond what the collision step prevents; a wider filter "
+                    "([coupling] halo and the LAMMPS filter) spreads it",
+                    i, j, k, gas / volume);
+      throw std::runtime_error(m);
+    }
     if (eps < floor) {
       // seed §3.2 b: over-packed cells would make the pressure equation singular
       local[4] += 1;

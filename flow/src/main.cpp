@@ -233,6 +233,8 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
     fs.pressure_solver = c.solver.pressure_solver;
     fs.pressure_max_iterations = c.solver.pressure_max_iterations;
     fs.boundaries = c.boundaries;
+    fs.mixture_pressure = coupled && !c.selftest.enabled && c.solver.scheme == "projection" &&
+                          c.coupling.gas_pressure == "implicit";
     if (rank == 0) print_open_boundaries(c);
     solver = std::make_unique<flow::ProjectionSolver>(local, boxes, fs);
     set_initial_velocity(c, *solver);

@@ -413,7 +413,14 @@ StepReport ProjectionSolver::step_projection() {
     if (eps_(i, j, k) != eps_old_(i, j, k)) changed = 1;
   });
   MPI_Allreduce(MPI_IN_PLACE, &changed, 1, MPI_INT, MPI_MAX, comm_);
-  if (changed || !weights_current_) {
+  if (s_.mixture_pressure) {
+    // the mixture's weight 1 on every face: the operator does not change with eps_l
+    if (!weights_current_) {
+      Field ones(halo_.layout(), 1.0);
+      pressure_->set_liquid_fraction(ones);
+      weights_current_ = true;
+    }
+  } else if (changed || !weights_current_) {
     pressure_->set_liquid_fraction(eps_);
     weights_current_ = true;
   }
@@ -451,8 +458,12 @@ StepReport ProjectionSolver::step_projection() {
   fill_velocity_ghosts();
   lap(times_.halo);
 
-  // projection (continuity, seed eq. 3): div(eps_f grad phi) = (div(eps_f u*) + d eps/dt) / dt,
-  // u = u* - dt grad(phi), p^{n+1} = p^n + rho phi
+  // projection (continuity, seed eq. 3): div(w_f grad phi) = (div(eps_f u*) + d eps/dt) / dt,
+  // eps_f u = eps_f u* - dt w_f grad(phi), p^{n+1} = p^n + rho phi. w_f = eps_f is seed eq. 4
+  // as written; w_f = 1 (mixture_pressure) lets the liquid take the gas's share
+  // (1 - eps_f) grad(p^{n+1} - p^n) of the increment now rather than through the bubbles'
+  // reaction of the next step: the same steady state, and a pressure mode no longer grows by
+  // eps_g / eps_l per step (it decays as sqrt(eps_g), docs/case-file.md)
   coupler::for_each_row(own, [&](int j, int k) {
     const std::ptrdiff_t row = std::ptrdiff_t(L.index(own.lo[0], j, k));
     double *rhs = rhs_.data();
@@ -468,10 +479,10 @@ StepReport ProjectionSolver::step_projection() {
     const std::size_t cc = std::size_t(c);
     const std::ptrdiff_t sc = L.stride(c);
     double *q = vel[cc]->data();
-    const double *qp = prev[cc]->data(), *ph = phi_.data();
+    const double *qp = prev[cc]->data(), *ph = phi_.data(), *en = eps_.data();
     for (const std::ptrdiff_t o : unknown_faces(c)) {
       const double grad = (ph[o] - ph[o - sc]) / h[cc];
-      q[o] -= dt * grad;
+      q[o] -= s_.mixture_pressure ? dt * grad / (0.5 * (en[o] + en[o - sc])) : dt * grad;
       change = std::max(change, std::fabs(q[o] - qp[o]) / dt);
     }
   }

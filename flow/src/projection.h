@@ -32,6 +32,11 @@ struct FlowSettings {
   double dt = 0;
   double pressure_tolerance = 1e-8;
   int pressure_max_iterations = 500;
+  // projection only: the liquid takes the pressure increment of a step with weight 1 (the
+  // mixture's) instead of eps_f, i.e. also the gas's share, which the bubbles' lagged reaction
+  // would hand it one flow step late; stable at any gas fraction (docs/case-file.md,
+  // "Coupled runs"). Coupled runs turn it on ([coupling] gas_pressure = "implicit").
+  bool mixture_pressure = false;
   std::string pressure_preconditioner = "multigrid";  // multigrid | amg
   std::string pressure_solver = "cg";                 // cg | gmres
   Boundaries boundaries;
