@@ -5,10 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 
 #include "atom.h"
 #include "atom_vec.h"
@@ -16,6 +19,7 @@
 #include "domain.h"
 #include "error.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "update.h"
 #include "utils.h"
 
@@ -27,10 +31,139 @@ const char *kUsage =
     "fix ID group bubble/inject diameter D density RHO (square N PITCH CX CY Z | file PATH | "
     "nozzle X Y Z DX DY DZ ...) "
     "(flow Q | superficial U) [type T] [velocity VX VY VZ] [direction DX DY DZ] [speed U] "
-    "[velocity_spread S] [jitter R] [every N] [seed S] [remove_above Z] [remove_outside yes|no] "
+    "[velocity_spread S] [jitter R] [column H] [tries M] [every N] [seed S] [remove_above Z] "
+    "[remove_outside yes|no] "
     "(see "
     "particles/doc/fix_bubble_inject.md)";
-}
+// defaults of the column of candidate release points: its height in bubble diameters and the
+// candidates per bubble (doc/fix_bubble_inject.md: why these suffice)
+constexpr double kColumnDiameters = 4.0;
+constexpr int kTries = 32;
+constexpr int kRestartVersion = 2;
+
+// Points binned on a regular grid of cells no smaller than the largest contact distance over
+// a box, so that a candidate is checked against the points of the 27 cells around it only
+class CellGrid {
+ public:
+  CellGrid(const double lo[3], const double hi[3], double contact, std::size_t npoints) {
+    // no more cells than about twice the points (and a few thousand): cells may be larger than
+    // the contact distance, never smaller
+    double volume = 1;
+    for (int d = 0; d < 3; ++d) volume *= std::max(hi[d] - lo[d], contact);
+    const double most = std::max(4096.0, 2.0 * double(npoints));
+    cell_ = std::max(contact, std::cbrt(volume / most));
+    for (int d = 0; d < 3; ++d) {
+      lo_[d] = lo[d];
+      n_[d] = std::max(1, int(std::ceil((hi[d] - lo[d]) / cell_)));
+    }
+    head_.assign(std::size_t(n_[0]) * std::size_t(n_[1]) * std::size_t(n_[2]), -1);
+  }
+  void add(int i, const double *x) {
+    int c[3];
+    if (!cell(x, c)) return;
+    if (std::size_t(i) >= next_.size()) next_.resize(std::size_t(i) + 1, -1);
+    auto &h = head_[index(c)];
+    next_[std::size_t(i)] = h;
+    h = i;
+  }
+  // true if hit(i) holds for a point i in one of the cells around p
+  template <class Hit> bool any(const double *p, Hit &&hit) const {
+    int c[3];
+    for (int d = 0; d < 3; ++d) c[d] = int(std::floor((p[d] - lo_[d]) / cell_));
+    for (int a = std::max(0, c[0] - 1); a <= std::min(n_[0] - 1, c[0] + 1); ++a)
+      for (int b = std::max(0, c[1] - 1); b <= std::min(n_[1] - 1, c[1] + 1); ++b)
+        for (int e = std::max(0, c[2] - 1); e <= std::min(n_[2] - 1, c[2] + 1); ++e) {
+          const int q[3] = {a, b, e};
+          for (int i = head_[index(q)]; i >= 0; i = next_[std::size_t(i)])
+            if (hit(i)) return true;
+        }
+    return false;
+  }
+
+ private:
+  double lo_[3] = {0, 0, 0}, cell_ = 1;
+  int n_[3] = {1, 1, 1};
+  std::vector<int> head_, next_;
+  bool cell(const double *x, int c[3]) const {
+    for (int d = 0; d < 3; ++d) {
+      const double f = std::floor((x[d] - lo_[d]) / cell_);
+      if (!(f >= 0 && f < n_[d])) return false;
+      c[d] = int(f);
+    }
+    return true;
+  }
+  std::size_t index(const int c[3]) const {
+    return (std::size_t(c[2]) * std::size_t(n_[1]) + std::size_t(c[1])) * std::size_t(n_[0]) +
+           std::size_t(c[0]);
+  }
+};
+
+// The bubbles accepted in a batch, hashed on cells of one bubble diameter that wrap around the
+// periodic directions, with distances by the minimum image: every rank holds the same set
+class AcceptedSet {
+ public:
+  AcceptedSet(const Domain *domain, double contact) : contact_(contact) {
+    for (int d = 0; d < 3; ++d) {
+      lo_[d] = domain->boxlo[d];
+      prd_[d] = domain->prd[d];
+      periodic_[d] = domain->periodicity[d] != 0;
+      n_[d] = periodic_[d] ? std::max(1, int(std::floor(prd_[d] / contact))) : 0;
+      cell_[d] = periodic_[d] ? prd_[d] / n_[d] : contact;
+    }
+  }
+  void add(const std::array<double, 3> &p) {
+    points_.push_back(p);
+    cells_[key(cell_of(p))].push_back(int(points_.size()) - 1);
+  }
+  bool overlaps(const std::array<double, 3> &p) const {
+    const auto c = cell_of(p);
+    std::vector<std::int64_t> seen;
+    for (int a = -1; a <= 1; ++a)
+      for (int b = -1; b <= 1; ++b)
+        for (int e = -1; e <= 1; ++e) {
+          std::array<std::int64_t, 3> q = {c[0] + a, c[1] + b, c[2] + e};
+          for (int d = 0; d < 3; ++d)
+            if (periodic_[d]) q[std::size_t(d)] = ((q[std::size_t(d)] % n_[d]) + n_[d]) % n_[d];
+          const auto k = key(q);
+          if (std::find(seen.begin(), seen.end(), k) != seen.end()) continue;
+          seen.push_back(k);
+          const auto it = cells_.find(k);
+          if (it == cells_.end()) continue;
+          for (int i : it->second) {
+            double s = 0;
+            for (int d = 0; d < 3; ++d) {
+              double dx = p[std::size_t(d)] - points_[std::size_t(i)][std::size_t(d)];
+              if (periodic_[d]) dx -= prd_[d] * std::round(dx / prd_[d]);
+              s += dx * dx;
+            }
+            if (s < contact_ * contact_) return true;
+          }
+        }
+    return false;
+  }
+
+ private:
+  double lo_[3], prd_[3], cell_[3], contact_;
+  bool periodic_[3];
+  int n_[3];
+  std::vector<std::array<double, 3>> points_;
+  std::unordered_map<std::int64_t, std::vector<int>> cells_;
+  std::array<std::int64_t, 3> cell_of(const std::array<double, 3> &p) const {
+    std::array<std::int64_t, 3> c;
+    for (int d = 0; d < 3; ++d) {
+      auto i = std::int64_t(std::floor((p[std::size_t(d)] - lo_[d]) / cell_[d]));
+      if (periodic_[d]) i = ((i % n_[d]) + n_[d]) % n_[d];
+      c[std::size_t(d)] = i;
+    }
+    return c;
+  }
+  static std::int64_t key(const std::array<std::int64_t, 3> &c) {
+    // cells lie within a few of the box (non-periodic) or wrap (periodic): 21 bits each
+    const std::int64_t off = std::int64_t(1) << 20;
+    return ((c[2] + off) << 42) | ((c[1] + off) << 21) | (c[0] + off);
+  }
+};
+}  // namespace
 
 FixBubbleInject::FixBubbleInject(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, narg, arg) {
   double flow = -1, superficial = -1;
@@ -153,6 +286,17 @@ FixBubbleInject::FixBubbleInject(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
       need(iarg, 1);
       jitter_ = nonnegative("jitter", arg[iarg + 1]);
       iarg += 2;
+    } else if (key == "column") {
+      need(iarg, 1);
+      column_ = nonnegative("column", arg[iarg + 1]);
+      iarg += 2;
+    } else if (key == "tries") {
+      need(iarg, 1);
+      tries_ = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (tries_ < 1)
+        error->all(FLERR,
+                   fmt::format("Illegal fix bubble/inject tries {}: must be >= 1", arg[iarg + 1]));
+      iarg += 2;
     } else if (key == "seed") {
       need(iarg, 1);
       const int s = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
@@ -189,22 +333,32 @@ FixBubbleInject::FixBubbleInject(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
                  utils::numeric(FLERR, square[3].c_str(), false, lmp),
                  utils::numeric(FLERR, square[4].c_str(), false, lmp));
   }
-  // every nozzle inside the box, a radius off any wall, and no two closer than a diameter
+  if (column_ < 0) column_ = kColumnDiameters * diameter_;
+  if (tries_ == 0) tries_ = kTries;
+  // every nozzle and its column inside the box, a radius off any wall, and no two nozzles
+  // closer than a diameter. The jitter disc may reach closer to a wall (the outer nozzles of T2
+  // are half a pitch from it): candidates less than a radius from a wall are never taken
   set_discs();
   const double r = 0.5 * diameter_;
   for (std::size_t k = 0; k < nozzles_.size(); ++k) {
     for (int d = 0; d < 3; ++d) {
-      // the jitter disc reaches jitter sqrt(1 - n_d^2) along axis d
+      // the box is convex, so the column is inside if both of its ends are
       const double nd = directions_[k][d];
-      const double off = r + jitter_ * std::sqrt(std::max(0.0, 1.0 - nd * nd));
-      const double lo = domain->boxlo[d] + (domain->periodicity[d] ? 0.0 : off);
-      const double hi = domain->boxhi[d] - (domain->periodicity[d] ? 0.0 : off);
+      const double lo = domain->boxlo[d] + (domain->periodicity[d] ? 0.0 : r);
+      const double hi = domain->boxhi[d] - (domain->periodicity[d] ? 0.0 : r);
       const double c = nozzles_[k][d];
       if (!(c >= lo && c < hi))
         error->all(FLERR,
                    fmt::format("Fix bubble/inject: nozzle {} at ({}, {}, {}) is outside the "
-                               "box or less than a bubble radius (plus the jitter) from a wall",
+                               "box or less than a bubble radius from a wall",
                                k + 1, nozzles_[k][0], nozzles_[k][1], nozzles_[k][2]));
+      const double top = c + column_ * nd;
+      if (!domain->periodicity[d] && !(top >= lo && top < hi))
+        error->all(FLERR,
+                   fmt::format("Fix bubble/inject: the column {} m of nozzle {} at ({}, {}, {}) "
+                               "reaches outside the box or less than a bubble radius from a wall "
+                               "(a smaller 'column')",
+                               column_, k + 1, nozzles_[k][0], nozzles_[k][1], nozzles_[k][2]));
     }
     for (std::size_t q = 0; q < k; ++q) {
       double s = 0;
@@ -222,26 +376,9 @@ FixBubbleInject::FixBubbleInject(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
   const double vb = M_PI / 6.0 * diameter_ * diameter_ * diameter_;
   rate_ = flow / (vb * double(nozzles_.size()));
   // insertions (and removals) happen in batches every N steps, each a reneighbouring: by
-  // default the longest interval in which a nozzle owes at most half a bubble
+  // default the longest interval in which a nozzle owes at most half a bubble. A nozzle may
+  // place several bubbles in one batch
   if (every_ == 0) every_ = std::max(1, int(std::floor(0.5 / (rate_ * update->dt))));
-  // a nozzle places at most one bubble per batch
-  if (rate_ * update->dt * every_ > 1)
-    error->all(FLERR, fmt::format("Fix bubble/inject {} {}: {:.4g} bubbles per nozzle per batch "
-                                  "of {} step(s), but a nozzle places at most one per batch (more "
-                                  "nozzles, a shorter timestep or a smaller 'every')",
-                                  superficial > 0 ? "superficial" : "flow",
-                                  superficial > 0 ? superficial : flow, rate_ * update->dt * every_,
-                                  every_));
-  const double along = velocity_[0] * direction_[0] + velocity_[1] * direction_[1] +
-                       velocity_[2] * direction_[2] + speed_;
-  if (jitter_ <= 0 && along > 0 && along / rate_ < diameter_ && comm->me == 0)
-    error->warning(
-        FLERR, fmt::format("Fix bubble/inject {} {} with velocity {} m/s: consecutive "
-                           "bubbles of a nozzle would be {:.3g} m apart, less than their "
-                           "diameter {}; insertions wait until the nozzle is free (the "
-                           "backlog is f_ID[5]) unless a jitter spreads them",
-                           superficial > 0 ? "superficial" : "flow",
-                           superficial > 0 ? superficial : flow, along, along / rate_, diameter_));
   // random phases, so that the nozzles do not release in unison
   r123::Philox4x32 rng;
   due_.resize(nozzles_.size());
@@ -253,7 +390,7 @@ FixBubbleInject::FixBubbleInject(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
   force_reneighbor = 1;
   next_reneighbor = -1;
   vector_flag = 1;
-  size_vector = 5;
+  size_vector = 8;
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
@@ -330,24 +467,59 @@ void FixBubbleInject::place_square(int n, double pitch, double cx, double cy, do
       nozzles_.push_back({cx + (i - 0.5 * (n - 1)) * pitch, cy + (j - 0.5 * (n - 1)) * pitch, z});
 }
 
-std::array<double, 3> FixBubbleInject::insertion_point(int k) const {
-  // the nozzle, moved by a point drawn uniformly on a disc of radius jitter across the nozzle's
-  // direction, keyed on (seed, nozzle, insertion count) so that every rank finds the same point
+double FixBubbleInject::release_height(int m) const {
+  return tries_ > 1 ? column_ * double(m) / double(tries_ - 1) : 0.0;
+}
+
+std::array<double, 3> FixBubbleInject::insertion_point(int k, double count, int m) const {
+  // candidate m of the insertion numbered count of nozzle k: the height s_m = H m / (M - 1)
+  // along the nozzle's direction, moved by a point drawn uniformly on a disc of radius jitter
+  // across it, keyed on (seed, nozzle, insertion count, m) so that every rank finds the same
+  // point (candidate 0 is the nozzle's point of the one-candidate sparger); wrapped into the box
+  // across periodic faces
   auto p = nozzles_[std::size_t(k)];
-  if (jitter_ <= 0) return p;
-  r123::Philox4x32 rng;
-  const auto c = uint64_t(count_[std::size_t(k)]);
-  const auto w = rng({{uint32_t(k), uint32_t(c), uint32_t(c >> 32), 1}}, {{seed_, 0x5a17u}});
-  const double rho = jitter_ * std::sqrt((double(w.v[0]) + 0.5) / 4294967296.0);
-  const double phi = 2.0 * M_PI * (double(w.v[1]) + 0.5) / 4294967296.0;
-  const auto &e = discs_[std::size_t(k)];
-  const double a = rho * std::cos(phi), b = rho * std::sin(phi);
-  for (int d = 0; d < 3; ++d)
-    p[std::size_t(d)] += a * e[std::size_t(d)] + b * e[std::size_t(d + 3)];
+  const double s = release_height(m);
+  for (int d = 0; d < 3; ++d) p[std::size_t(d)] += s * directions_[std::size_t(k)][std::size_t(d)];
+  if (jitter_ > 0) {
+    r123::Philox4x32 rng;
+    const auto c = uint64_t(count);
+    const uint32_t word = m == 0 ? 1u : 0x100u + uint32_t(m);
+    const auto w = rng({{uint32_t(k), uint32_t(c), uint32_t(c >> 32), word}}, {{seed_, 0x5a17u}});
+    const double rho = jitter_ * std::sqrt((double(w.v[0]) + 0.5) / 4294967296.0);
+    const double phi = 2.0 * M_PI * (double(w.v[1]) + 0.5) / 4294967296.0;
+    const auto &e = discs_[std::size_t(k)];
+    const double a = rho * std::cos(phi), b = rho * std::sin(phi);
+    for (int d = 0; d < 3; ++d)
+      p[std::size_t(d)] += a * e[std::size_t(d)] + b * e[std::size_t(d + 3)];
+  }
+  for (int d = 0; d < 3; ++d) {
+    if (!domain->periodicity[d]) continue;
+    double &x = p[std::size_t(d)];
+    if (x < domain->boxlo[d]) x += domain->prd[d];
+    if (x >= domain->boxhi[d]) x -= domain->prd[d];
+    if (!(x >= domain->boxlo[d] && x < domain->boxhi[d])) x = domain->boxlo[d];
+  }
   return p;
 }
 
-std::array<double, 3> FixBubbleInject::insertion_velocity(int k) const {
+bool FixBubbleInject::inside(const std::array<double, 3> &p) const {
+  // at least a radius off every wall (non-periodic face)
+  const double r = 0.5 * diameter_;
+  bool in = true;
+  for (int d = 0; d < 3; ++d)
+    in = in && (domain->periodicity[d] || (p[std::size_t(d)] >= domain->boxlo[d] + r &&
+                                           p[std::size_t(d)] < domain->boxhi[d] - r));
+  return in;
+}
+
+bool FixBubbleInject::owns(const std::array<double, 3> &p) const {
+  bool mine = true;
+  for (int d = 0; d < 3; ++d)
+    mine = mine && p[std::size_t(d)] >= domain->sublo[d] && p[std::size_t(d)] < domain->subhi[d];
+  return mine;
+}
+
+std::array<double, 3> FixBubbleInject::insertion_velocity(int k, double count) const {
   // velocity + speed along the nozzle's direction + Gaussian components of standard deviation
   // spread (Box-Muller), keyed on (seed, nozzle, insertion count) like the insertion point
   std::array<double, 3> v;
@@ -355,7 +527,7 @@ std::array<double, 3> FixBubbleInject::insertion_velocity(int k) const {
     v[std::size_t(d)] = velocity_[d] + speed_ * directions_[std::size_t(k)][std::size_t(d)];
   if (spread_ <= 0) return v;
   r123::Philox4x32 rng;
-  const auto c = uint64_t(count_[std::size_t(k)]);
+  const auto c = uint64_t(count);
   const auto w = rng({{uint32_t(k), uint32_t(c), uint32_t(c >> 32), 2}}, {{seed_, 0x5a17u}});
   double u[4];
   for (int q = 0; q < 4; ++q) u[q] = (double(w.v[q]) + 0.5) / 4294967296.0;
@@ -378,6 +550,22 @@ void FixBubbleInject::init() {
 }
 
 void FixBubbleInject::setup_pre_exchange() {
+  // a candidate is checked by the rank that owns its point, against the bubbles that rank holds
+  // (owned and ghost): it must see every bubble that can touch the point, r + r_max away, even
+  // after the bubbles have moved by up to the skin since the ghosts were found
+  const double r = 0.5 * diameter_;
+  double rmax = r, all_rmax = r;
+  for (int i = 0; i < atom->nlocal; ++i) rmax = std::max(rmax, atom->radius[i]);
+  MPI_Allreduce(&rmax, &all_rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double ghost = std::max(neighbor->cutneighmax, comm->cutghostuser);
+  const double reach = r + all_rmax + neighbor->skin;
+  if (reach > ghost)
+    error->all(FLERR, fmt::format("Fix bubble/inject: the overlap check of an insertion must see "
+                                  "every bubble within r + r_max + skin = {} m of the point, but "
+                                  "the ghost cut-off (the largest neighbour cut-off, or "
+                                  "comm_modify cutoff) is {} m: use comm_modify cutoff {} (or a "
+                                  "larger pair cut-off)",
+                                  reach, ghost, reach));
   // the ids of inserted bubbles start above every id present when the fix first runs
   if (base_tag_ >= 0) return;
   tagint mine = 0;
@@ -429,6 +617,125 @@ void FixBubbleInject::renumber(bigint added, bigint gone) {
   }
 }
 
+int FixBubbleInject::insert_batch() {
+  // (1) every rank lists the same candidates: nozzle k owes J_k bubbles in this batch (whole
+  // bubbles owed, at most a batch's worth plus two: enough to catch up), each with M candidate
+  // points; candidate (k, j, m) is point m of the insertion numbered count_k + j
+  const int nn = int(nozzles_.size());
+  const int M = tries_;
+  const double r = 0.5 * diameter_;
+  const double cap = std::ceil(rate_ * update->dt * every_) + 2.0;
+  std::vector<int> first(std::size_t(nn) + 1, 0);
+  for (int k = 0; k < nn; ++k) {
+    const double owed = std::min(std::floor(due_[std::size_t(k)]), cap);
+    first[std::size_t(k) + 1] = first[std::size_t(k)] + (owed >= 1 ? int(owed) * M : 0);
+  }
+  const int ncand = first[std::size_t(nn)];
+  if (ncand == 0) return 0;
+  std::vector<std::array<double, 3>> points(static_cast<std::size_t>(ncand));
+  for (int k = 0; k < nn; ++k)
+    for (int c = first[std::size_t(k)]; c < first[std::size_t(k) + 1]; ++c)
+      points[std::size_t(c)] =
+          insertion_point(k, count_[std::size_t(k)] + double((c - first[std::size_t(k)]) / M),
+                          (c - first[std::size_t(k)]) % M);
+  // (2) the rank owning a candidate's point checks it against the walls and the bubbles it
+  // holds, owned and ghost (contact at r + radius_j). The ghosts still sit where they were before this step's
+  // drift (pre_exchange comes before the communication of the step): bring them up to date, so
+  // that the check sees the same positions on every layout (the old ghost lists are valid until
+  // the exchange). Only the bubbles near this rank's candidates are binned
+  comm->forward_comm();
+  std::vector<int> mine;
+  double lo[3], hi[3];
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = std::numeric_limits<double>::max();
+    hi[d] = -std::numeric_limits<double>::max();
+  }
+  for (int c = 0; c < ncand; ++c) {
+    if (!inside(points[std::size_t(c)]) || !owns(points[std::size_t(c)])) continue;
+    mine.push_back(c);
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], points[std::size_t(c)][std::size_t(d)]);
+      hi[d] = std::max(hi[d], points[std::size_t(c)][std::size_t(d)]);
+    }
+  }
+  std::vector<uint32_t> clear((std::size_t(ncand) + 31) / 32, 0u);
+  if (!mine.empty()) {
+    double **x = atom->x;
+    const double *radius = atom->radius;
+    const int nall = atom->nlocal + atom->nghost;
+    double rmax = r;
+    for (int j = 0; j < nall; ++j) rmax = std::max(rmax, radius[j]);
+    for (int d = 0; d < 3; ++d) {
+      lo[d] -= r + rmax;
+      hi[d] += r + rmax;
+    }
+    std::vector<int> near;
+    for (int j = 0; j < nall; ++j) {
+      bool in = true;
+      for (int d = 0; d < 3; ++d) in = in && x[j][d] >= lo[d] && x[j][d] <= hi[d];
+      if (in) near.push_back(j);
+    }
+    CellGrid grid(lo, hi, r + rmax, near.size());
+    for (std::size_t q = 0; q < near.size(); ++q) grid.add(int(q), x[near[q]]);
+    for (int c : mine) {
+      const double *p = points[std::size_t(c)].data();
+      const bool hit = grid.any(p, [&](int q) {
+        const int j = near[std::size_t(q)];
+        const double dx = x[j][0] - p[0], dy = x[j][1] - p[1], dz = x[j][2] - p[2];
+        const double contact = r + radius[j];
+        return dx * dx + dy * dy + dz * dz < contact * contact;
+      });
+      if (!hit) clear[std::size_t(c) / 32] |= 1u << (unsigned(c) % 32);
+    }
+  }
+  MPI_Allreduce(MPI_IN_PLACE, clear.data(), int(clear.size()), MPI_UINT32_T, MPI_BOR, world);
+  // (3) every rank accepts the same candidates, nozzle by nozzle in order: a bubble takes the
+  // first candidate clear of the bubbles present and of the new ones of this batch (its own
+  // nozzle's and the others'); a bubble that finds none stays owed, and so do the nozzle's later
+  // ones. The rank owning the point creates the bubble, with the id the schedule gives it
+  AcceptedSet accepted(domain, 2.0 * r);
+  const double mass = density_ * M_PI / 6.0 * diameter_ * diameter_ * diameter_;
+  int added = 0;
+  for (int k = 0; k < nn; ++k) {
+    const int owed = (first[std::size_t(k) + 1] - first[std::size_t(k)]) / M;
+    for (int j = 0; j < owed; ++j) {
+      int chosen = -1;
+      for (int m = 0; m < M && chosen < 0; ++m) {
+        const int c = first[std::size_t(k)] + j * M + m;
+        if ((clear[std::size_t(c) / 32] >> (unsigned(c) % 32)) & 1u &&
+            !accepted.overlaps(points[std::size_t(c)]))
+          chosen = c;
+      }
+      if (chosen < 0) {
+        blocked_ += 1;
+        break;
+      }
+      const auto &p = points[std::size_t(chosen)];
+      accepted.add(p);
+      if (owns(p)) {
+        atom->avec->create_atom(type_, const_cast<double *>(p.data()));
+        const int n = atom->nlocal - 1;
+        atom->tag[n] = base_tag_ + tagint(count_[std::size_t(k)]) * nn + k + 1;
+        atom->mask[n] = 1 | groupbit;
+        atom->radius[n] = r;
+        atom->rmass[n] = mass;
+        const auto v = insertion_velocity(k, count_[std::size_t(k)]);
+        for (int d = 0; d < 3; ++d) atom->v[n][d] = v[std::size_t(d)];
+        modify->create_attribute(n);
+      }
+      const double s = release_height((chosen - first[std::size_t(k)]) % M);
+      highest_ = std::max(highest_, s);
+      height_sum_ += s;
+      due_[std::size_t(k)] -= 1.0;
+      count_[std::size_t(k)] += 1.0;
+      inserted_ += 1;
+      ++added;
+    }
+    max_backlog_ = std::max(max_backlog_, std::floor(due_[std::size_t(k)]));
+  }
+  return added;
+}
+
 void FixBubbleInject::pre_exchange() {
   // only at the batch steps: other reneighbourings leave the schedule alone
   if (update->ntimestep % every_ != 0 || last_insert_step_ == update->ntimestep) {
@@ -436,62 +743,10 @@ void FixBubbleInject::pre_exchange() {
     return;
   }
   last_insert_step_ = update->ntimestep;
-  // the ghosts still sit where they were before this step's drift (pre_exchange comes before
-  // the communication of the step): bring them up to date, so that the overlap check sees the
-  // same positions on every layout (the old ghost lists are valid until the exchange)
-  comm->forward_comm();
-  double **x = atom->x;
-  const double *radius = atom->radius;
-  const int nall = atom->nlocal + atom->nghost;
-  const double r = 0.5 * diameter_;
-  // (1) the owner of each due nozzle checks that the bubble fits (against owned and ghost
-  // bubbles, before any is created: creating overwrites ghost slots)
-  const int nn = int(nozzles_.size());
-  std::vector<int> placed(std::size_t(nn), 0), all_placed(std::size_t(nn), 0);
-  for (int k = 0; k < nn; ++k) {
-    if (due_[std::size_t(k)] < 1.0) continue;
-    const auto p = insertion_point(k);
-    bool mine = true;
-    for (int d = 0; d < 3; ++d) mine = mine && p[d] >= domain->sublo[d] && p[d] < domain->subhi[d];
-    if (!mine) continue;
-    bool free = true;
-    for (int j = 0; j < nall && free; ++j) {
-      const double dx = x[j][0] - p[0], dy = x[j][1] - p[1], dz = x[j][2] - p[2];
-      const double contact = r + radius[j];
-      free = dx * dx + dy * dy + dz * dz >= contact * contact;
-    }
-    placed[std::size_t(k)] = free ? 1 : 0;
-  }
-  MPI_Allreduce(placed.data(), all_placed.data(), nn, MPI_INT, MPI_SUM, world);
-  // (2) every rank advances the same schedule; owners create their bubbles
-  const double mass = density_ * M_PI / 6.0 * diameter_ * diameter_ * diameter_;
-  bigint added = 0;
-  for (int k = 0; k < nn; ++k) {
-    if (due_[std::size_t(k)] < 1.0) continue;
-    if (!all_placed[std::size_t(k)]) {
-      blocked_ += 1;
-      continue;
-    }
-    const tagint new_tag = base_tag_ + tagint(count_[std::size_t(k)]) * nn + k + 1;
-    // the point checked above and the velocity are keyed on the count before this insertion
-    if (placed[std::size_t(k)]) {
-      auto p = insertion_point(k);
-      atom->avec->create_atom(type_, p.data());
-      const int n = atom->nlocal - 1;
-      atom->tag[n] = new_tag;
-      atom->mask[n] = 1 | groupbit;
-      atom->radius[n] = r;
-      atom->rmass[n] = mass;
-      const auto v = insertion_velocity(k);
-      for (int d = 0; d < 3; ++d) atom->v[n][d] = v[std::size_t(d)];
-      modify->create_attribute(n);
-    }
-    due_[std::size_t(k)] -= 1.0;
-    count_[std::size_t(k)] += 1.0;
-    inserted_ += 1;
-    ++added;
-  }
-  // (3) removal above the plane (the free surface)
+  timer_.start();
+  const bigint added = insert_batch();
+  timer_.stop();
+  // removal above the plane (the free surface)
   bigint gone = 0;
   if (remove_) {
     int nremoved = 0;
@@ -515,23 +770,37 @@ void FixBubbleInject::pre_exchange() {
   renumber(added, gone);
 }
 
+void FixBubbleInject::post_run() {
+  timer_.report(lmp, world, "bubble/inject (candidates, overlap checks, insertion)");
+}
+
 double FixBubbleInject::compute_vector(int n) {
-  // 1 inserted, 2 removed, 3 insertions put off because a bubble was in the way, 4 gas volume
-  // removed (m^3), 5 bubbles owed by the nozzles (the schedule's backlog)
+  // 1 inserted, 2 removed, 3 insertions put off because no candidate was clear, 4 gas volume
+  // removed (m^3), 5 bubbles owed by the nozzles (the schedule's backlog), 6 the highest release
+  // above a nozzle used so far (m), 7 the most bubbles one nozzle still owed after a batch, 8
+  // the mean release height above the nozzle of the bubbles inserted (m)
   if (n == 4) {
     double owed = 0;
     for (double d : due_) owed += std::floor(d);
     return owed;
   }
-  const double values[4] = {inserted_, removed_, blocked_, removed_volume_};
+  const double values[8] = {inserted_,    removed_,
+                            blocked_,     removed_volume_,
+                            0,            highest_,
+                            max_backlog_, inserted_ > 0 ? height_sum_ / inserted_ : 0.0};
   return values[n];
 }
 
 void FixBubbleInject::write_restart(FILE *fp) {
   // the schedule is global, so rank 0's copy is the state
   if (comm->me != 0) return;
-  std::vector<double> list = {
-      double(nozzles_.size()), double(base_tag_), inserted_, removed_, blocked_, removed_volume_};
+  // version 2 (a negative first entry; version 1 began with the number of nozzles): the
+  // release statistics follow the totals
+  std::vector<double> list = {-double(kRestartVersion), double(nozzles_.size()),
+                              double(base_tag_),        inserted_,
+                              removed_,                 blocked_,
+                              removed_volume_,          highest_,
+                              max_backlog_,             height_sum_};
   list.insert(list.end(), due_.begin(), due_.end());
   list.insert(list.end(), count_.begin(), count_.end());
   int size = int(list.size() * sizeof(double));
@@ -541,6 +810,14 @@ void FixBubbleInject::write_restart(FILE *fp) {
 
 void FixBubbleInject::restart(char *buf) {
   auto *list = reinterpret_cast<double *>(buf);
+  // version 1 files (before the column) begin with the number of nozzles, later ones with
+  // minus the version
+  const int version = list[0] > 0 ? 1 : int(-list[0]);
+  if (version != 1 && version != kRestartVersion)
+    error->all(FLERR, fmt::format("Fix bubble/inject: the restart file's schedule has version "
+                                  "{}; this build reads versions 1 and {}",
+                                  version, kRestartVersion));
+  if (version > 1) ++list;
   const std::size_t n = std::size_t(list[0]);
   if (n != nozzles_.size())
     error->all(FLERR, fmt::format("Fix bubble/inject: the restart file has {} nozzles, this "
@@ -551,8 +828,15 @@ void FixBubbleInject::restart(char *buf) {
   removed_ = list[3];
   blocked_ = list[4];
   removed_volume_ = list[5];
+  std::size_t at = 6;
+  if (version > 1) {
+    highest_ = list[6];
+    max_backlog_ = list[7];
+    height_sum_ = list[8];
+    at = 9;
+  }
   for (std::size_t k = 0; k < n; ++k) {
-    due_[k] = list[6 + k];
-    count_[k] = list[6 + n + k];
+    due_[k] = list[at + k];
+    count_[k] = list[at + n + k];
   }
 }

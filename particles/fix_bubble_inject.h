@@ -3,8 +3,10 @@
    a pitch (seed Table 7) or listed in a file, at a gas flow rate or superficial velocity, never
    overlapping a bubble already there; bubbles that rise above a plane (the free surface) are
    removed, or those that leave the box (streams through open faces). A nozzle may point in any
-   direction, with a mean speed and a Gaussian velocity spread (seed §5.1). Insertions follow a
-schedule every rank knows, so ids are unique and a run does not depend on the rank layout.
+   direction, with a mean speed and a Gaussian velocity spread (seed §5.1). A nozzle that owes
+   bubbles places them at the first clear one of a few candidate points in a short column above
+   it, several per batch if it owes them. Insertions follow a schedule every rank knows, so ids
+   are unique and a run does not depend on the rank layout.
 ------------------------------------------------------------------------- */
 #ifdef FIX_CLASS
 // clang-format off
@@ -19,6 +21,7 @@ FixStyle(bubble/inject,FixBubbleInject);
 #include <vector>
 
 #include "fix.h"
+#include "phase_timer.h"
 
 namespace LAMMPS_NS {
 
@@ -30,6 +33,7 @@ class FixBubbleInject : public Fix {
   void setup_pre_exchange() override;
   void post_integrate() override;
   void pre_exchange() override;
+  void post_run() override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
@@ -49,6 +53,8 @@ class FixBubbleInject : public Fix {
   double diameter_ = 0, density_ = 0, rate_ = 0;  // rate: bubbles per second per nozzle
   double velocity_[3] = {0, 0, 0};
   double jitter_ = 0;  // horizontal spread of the insertion point around a nozzle, m
+  double column_ = -1;  // height of the column of candidate release points (-1: default)
+  int tries_ = 0;       // candidate points per bubble (0: default)
   int type_ = 1;
   int every_ = 0;  // batch interval in steps (0: chosen from the rate)
   unsigned seed_ = 1;
@@ -56,11 +62,19 @@ class FixBubbleInject : public Fix {
   double remove_above_ = 0;
   tagint base_tag_ = -1;  // ids of inserted bubbles: base + count * nozzles + nozzle + 1
   double inserted_ = 0, removed_ = 0, blocked_ = 0, removed_volume_ = 0;
+  double highest_ = 0;      // highest release above a nozzle used so far, m
+  double max_backlog_ = 0;  // most bubbles one nozzle still owed after a batch, over the run
+  double height_sum_ = 0;   // release heights of the bubbles inserted, summed, m
   bigint last_insert_step_ = -1;
+  bubbly::PhaseTimer timer_;  // the insertion batches
   void read_nozzle_file(const char *path);
   void set_discs();
-  std::array<double, 3> insertion_point(int k) const;
-  std::array<double, 3> insertion_velocity(int k) const;
+  double release_height(int m) const;
+  std::array<double, 3> insertion_point(int k, double count, int m) const;
+  std::array<double, 3> insertion_velocity(int k, double count) const;
+  bool inside(const std::array<double, 3> &p) const;
+  bool owns(const std::array<double, 3> &p) const;
+  int insert_batch();
   bigint remove_outside();
   void renumber(bigint added, bigint gone);
   void place_square(int n, double pitch, double cx, double cy, double z);

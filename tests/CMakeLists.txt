@@ -249,12 +249,21 @@ add_test(NAME coupling_checkpoint_bitwise
                  --steps 50)
 set_tests_properties(coupling_checkpoint_bitwise PROPERTIES LABELS "mpi;regression" TIMEOUT 1800)
 
-# the sparger: flow rate, residence, gas balance, unique ids, bitwise across layouts
-add_test(NAME sparger_flow_rate_and_layouts
-         COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dsmc/sparger.py
-                 --lmp ${LAMMPS_EXECUTABLE} --plugin $<TARGET_FILE:bubblyplugin>
-                 --case ${PROJECT_SOURCE_DIR}/cases/sparger/in.sparger --layouts 1 3 --steps 1600)
-set_tests_properties(sparger_flow_rate_and_layouts PROPERTIES LABELS "mpi;regression" TIMEOUT 600)
+# the sparger: flow rate, residence, gas balance, unique ids, no overlap, bitwise across layouts
+function(bubbly_sparger_check name)
+  add_test(NAME ${name}
+           COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dsmc/sparger.py
+                   --lmp ${LAMMPS_EXECUTABLE} --plugin $<TARGET_FILE:bubblyplugin>
+                   --case ${PROJECT_SOURCE_DIR}/cases/sparger/in.sparger --layouts 1 3 ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS "mpi;regression" TIMEOUT 600)
+endfunction()
+bubbly_sparger_check(sparger_flow_rate_and_layouts --steps 1600)
+# released at the 0.237 m/s terminal velocity, where one candidate per nozzle delivered 83%:
+# the T1 rate (67 bubbles/s per nozzle) and the T2 pitch and rate at 5 cm/s (95 per nozzle)
+# deliver Q t / V_b within 0.5%, never owing more than one bubble per nozzle
+bubbly_sparger_check(sparger_t1_terminal_velocity --steps 2500 --rise 0.237 --every 5 --delivery 0.005)
+bubbly_sparger_check(sparger_t2_rate --steps 2500 --rise 0.237 --every 5 --delivery 0.005
+                     --vs 0.05 --n 6 --pitch 0.008 --side 0.048)
 
 # bad LAMMPS input for the DSMC styles: a LAMMPS error naming the argument
 function(bubbly_lammps_error name regex body)
@@ -280,8 +289,12 @@ bubbly_lammps_error(wall_error_unknown_face "face 'top': expected fix ID group b
                     "fix w all bubble/wall top")
 bubbly_lammps_error(inject_error_pitch_below_diameter "the pitch 0.003 is below the bubble diameter 0.004"
                     "fix s all bubble/inject diameter 0.004 density 1 square 3 0.003 0.05 0.05 0.01 flow 1e-6")
-bubbly_lammps_error(inject_error_flow_too_high "flow 0.01: .* bubbles per nozzle per batch"
-                    "timestep 1e-3\nfix s all bubble/inject diameter 0.004 density 1 square 2 0.01 0.05 0.05 0.01 flow 0.01 every 10")
+bubbly_lammps_error(inject_error_ghost_cutoff "r \\+ r_max \\+ skin = 0.005 m of the point, but the ghost cut-off .* is 0.002 m: use comm_modify cutoff 0.005"
+                    "pair_style zero 0.001\npair_coeff * *\nneighbor 0.001 bin\nfix s all bubble/inject diameter 0.004 density 1 square 2 0.01 0.05 0.05 0.01 flow 1e-6")
+bubbly_lammps_error(inject_error_column_outside "the column 0.2 m of nozzle 1 .* reaches outside the box"
+                    "change_box all boundary f f f\nfix s all bubble/inject diameter 0.004 density 1 square 1 0 0.05 0.05 0.01 flow 1e-6 column 0.2")
+bubbly_lammps_error(inject_error_tries "tries 0: must be >= 1"
+                    "fix s all bubble/inject diameter 0.004 density 1 square 1 0 0.05 0.05 0.01 flow 1e-6 tries 0")
 bubbly_lammps_error(inject_error_nozzle_outside "nozzle 1 at .0.2, 0.05, 0.01. is outside the box"
                     "fix s all bubble/inject diameter 0.004 density 1 square 1 0 0.2 0.05 0.01 flow 1e-6")
 bubbly_lammps_error(inject_error_missing_flow "one of flow or superficial are needed"
