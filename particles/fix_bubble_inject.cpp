@@ -67,7 +67,8 @@ class CellGrid {
     h = i;
   }
   // true if hit(i) holds for a point i in one of the cells around p
-  template <class Hit> bool any(const double *p, Hit &&hit) const {
+  template <class Hit>
+  bool any(const double *p, Hit &&hit) const {
     int c[3];
     for (int d = 0; d < 3; ++d) c[d] = int(std::floor((p[d] - lo_[d]) / cell_));
     for (int a = std::max(0, c[0] - 1); a <= std::min(n_[0] - 1, c[0] + 1); ++a)
@@ -348,10 +349,9 @@ FixBubbleInject::FixBubbleInject(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
       const double hi = domain->boxhi[d] - (domain->periodicity[d] ? 0.0 : r);
       const double c = nozzles_[k][d];
       if (!(c >= lo && c < hi))
-        error->all(FLERR,
-                   fmt::format("Fix bubble/inject: nozzle {} at ({}, {}, {}) is outside the "
-                               "box or less than a bubble radius from a wall",
-                               k + 1, nozzles_[k][0], nozzles_[k][1], nozzles_[k][2]));
+        error->all(FLERR, fmt::format("Fix bubble/inject: nozzle {} at ({}, {}, {}) is outside the "
+                                      "box or less than a bubble radius from a wall",
+                                      k + 1, nozzles_[k][0], nozzles_[k][1], nozzles_[k][2]));
       const double top = c + column_ * nd;
       if (!domain->periodicity[d] && !(top >= lo && top < hi))
         error->all(FLERR,
@@ -639,10 +639,10 @@ int FixBubbleInject::insert_batch() {
           insertion_point(k, count_[std::size_t(k)] + double((c - first[std::size_t(k)]) / M),
                           (c - first[std::size_t(k)]) % M);
   // (2) the rank owning a candidate's point checks it against the walls and the bubbles it
-  // holds, owned and ghost (contact at r + radius_j). The ghosts still sit where they were before this step's
-  // drift (pre_exchange comes before the communication of the step): bring them up to date, so
-  // that the check sees the same positions on every layout (the old ghost lists are valid until
-  // the exchange). Only the bubbles near this rank's candidates are binned
+  // holds, owned and ghost (contact at r + radius_j). The ghosts still sit where they were before
+  // this step's drift (pre_exchange comes before the communication of the step): bring them up to
+  // date, so that the check sees the same positions on every layout (the old ghost lists are valid
+  // until the exchange). Only the bubbles near this rank's candidates are binned
   comm->forward_comm();
   std::vector<int> mine;
   double lo[3], hi[3];
@@ -784,10 +784,9 @@ double FixBubbleInject::compute_vector(int n) {
     for (double d : due_) owed += std::floor(d);
     return owed;
   }
-  const double values[8] = {inserted_,    removed_,
-                            blocked_,     removed_volume_,
-                            0,            highest_,
-                            max_backlog_, inserted_ > 0 ? height_sum_ / inserted_ : 0.0};
+  const double values[8] = {
+      inserted_, removed_, blocked_,     removed_volume_,
+      0,         highest_, max_backlog_, inserted_ > 0 ? height_sum_ / inserted_ : 0.0};
   return values[n];
 }
 
@@ -796,11 +795,16 @@ void FixBubbleInject::write_restart(FILE *fp) {
   if (comm->me != 0) return;
   // version 2 (a negative first entry; version 1 began with the number of nozzles): the
   // release statistics follow the totals
-  std::vector<double> list = {-double(kRestartVersion), double(nozzles_.size()),
-                              double(base_tag_),        inserted_,
-                              removed_,                 blocked_,
-                              removed_volume_,          highest_,
-                              max_backlog_,             height_sum_};
+  std::vector<double> list = {-double(kRestartVersion),
+                              double(nozzles_.size()),
+                              double(base_tag_),
+                              inserted_,
+                              removed_,
+                              blocked_,
+                              removed_volume_,
+                              highest_,
+                              max_backlog_,
+                              height_sum_};
   list.insert(list.end(), due_.begin(), due_.end());
   list.insert(list.end(), count_.begin(), count_.end());
   int size = int(list.size() * sizeof(double));

@@ -52,7 +52,7 @@ class FixBubbleInject : public Fix {
   std::vector<double> count_;        // bubbles each nozzle has inserted (ids follow from it)
   double diameter_ = 0, density_ = 0, rate_ = 0;  // rate: bubbles per second per nozzle
   double velocity_[3] = {0, 0, 0};
-  double jitter_ = 0;  // horizontal spread of the insertion point around a nozzle, m
+  double jitter_ = 0;   // horizontal spread of the insertion point around a nozzle, m
   double column_ = -1;  // height of the column of candidate release points (-1: default)
   int tries_ = 0;       // candidate points per bubble (0: default)
   int type_ = 1;
