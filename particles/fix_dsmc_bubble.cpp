@@ -134,6 +134,15 @@ void FixDSMCBubble::init() {
   stokes_d_ = stokes_rho_ = -1;
 }
 
+void FixDSMCBubble::setup(int) {
+  // the scopes of the positions a run starts from, as the neighbour list LAMMPS has just built:
+  // a run continued from a restart file written on a reneighbouring step then draws from the
+  // same scopes as the uninterrupted run, which built them at the end of that step
+  build_scopes();
+  if (boundary_momentum_) find_owners();
+  scopes_step_ = update->ntimestep;
+}
+
 bool FixDSMCBubble::nearest_on() const {
   return nearest_mode_ == Nearest::given || (nearest_mode_ == Nearest::automatic && forces_);
 }

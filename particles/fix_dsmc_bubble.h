@@ -30,6 +30,7 @@ class FixDSMCBubble : public Fix {
   FixDSMCBubble(class LAMMPS *, int, char **);
   int setmask() override;
   void init() override;
+  void setup(int) override;
   void init_list(int, class NeighList *) override {}
   void end_of_step() override;
   double compute_vector(int) override;
