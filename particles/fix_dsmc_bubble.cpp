@@ -67,10 +67,10 @@ FixDSMCBubble::FixDSMCBubble(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, nar
         nearest_mode_ = strcmp(arg[iarg + 1], "auto") == 0 ? Nearest::automatic : Nearest::off;
         continue;
       }
-      if (iarg + 2 >= narg)
+      if (iarg + 2 >= narg || !utils::is_double(arg[iarg + 1]) || !utils::is_double(arg[iarg + 2]))
         error->all(FLERR, fmt::format("Illegal fix dsmc/bubble nearest_neighbour {}: expected auto, "
                                       "off, or the liquid response time TAU_L and viscosity "
-                                      "MU_L; {}",
+                                      "MU_L (two numbers); {}",
                                       arg[iarg + 1], usage));
       tau_liquid_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       mu_liquid_ = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
@@ -131,32 +131,40 @@ void FixDSMCBubble::init() {
   forces_ = nullptr;
   for (int f = 0; f < modify->nfix && !forces_; ++f)
     forces_ = dynamic_cast<FixBubbleForces *>(modify->fix[f]);
-  stokes_d_ = stokes_rho_ = -1;
+  stokes_cache_.clear();
+  if (uses_positions() && !neighbor->dist_check && comm->me == 0)
+    error->warning(FLERR, "Fix dsmc/bubble collision seed keeps a Verlet list of Rs + skin, "
+                          "complete only if LAMMPS reneighbours once a bubble has moved half "
+                          "the skin: use 'neigh_modify check yes'");
 }
 
 void FixDSMCBubble::setup(int) {
-  // the scopes of the positions a run starts from, as the neighbour list LAMMPS has just built:
-  // a run continued from a restart file written on a reneighbouring step then draws from the
-  // same scopes as the uninterrupted run, which built them at the end of that step
+  // the seed's model: the scopes of the positions a run starts from, as the neighbour list
+  // LAMMPS has just built, so that a run continued from a restart file written on a
+  // reneighbouring step draws from the same scopes as the uninterrupted run, which built them
+  // at the end of that step (the impact model keeps its earlier rule: at the first step)
+  if (!uses_positions()) return;
   build_scopes();
   if (boundary_momentum_) find_owners();
   scopes_step_ = update->ntimestep;
 }
 
 bool FixDSMCBubble::nearest_on() const {
-  return nearest_mode_ == Nearest::given || (nearest_mode_ == Nearest::automatic && forces_);
+  // auto: Algorithm 3.1 lines 13-14 belong to the seed's model; the impact model keeps its
+  // earlier default (off) unless the liquid time is given
+  return nearest_mode_ == Nearest::given ||
+         (nearest_mode_ == Nearest::automatic && forces_ && model_ == Model::seed);
 }
 
 double FixDSMCBubble::stokes_number(double d, double rho) {
   // Algorithm 3.1 line 13, St = tau_bub / tau_l: from fix bubble/forces (its liquid and
   // closures), or for a dry run from the given tau_l and mu_l (Stokes drag on the gas alone)
   if (nearest_mode_ == Nearest::given) return rho * d * d / (18.0 * mu_liquid_ * tau_liquid_);
-  if (d != stokes_d_ || rho != stokes_rho_) {
-    stokes_ = forces_->stokes_number(d, rho);
-    stokes_d_ = d;
-    stokes_rho_ = rho;
-  }
-  return stokes_;
+  for (const auto &c : stokes_cache_)
+    if (c[0] == d && c[1] == rho) return c[2];
+  const double st = forces_->stokes_number(d, rho);
+  if (stokes_cache_.size() < 64) stokes_cache_.push_back({d, rho, st});
+  return st;
 }
 
 double FixDSMCBubble::acceptance_factor() const {
@@ -288,7 +296,7 @@ void FixDSMCBubble::build_scopes() {
     // is summed in the same order
     pair_->scope_of(i, candidates_);
     if (candidates_.empty()) continue;
-    Scope sc{i, int(scope_partners_.size()), 0, 1, 0, 0, 0};
+    Scope sc{i, int(scope_partners_.size()), 0, 1, 0, 0, 0, 0};
     // V_s, less the parts beyond non-periodic box faces
     const double vs = scope_volume(x[i], radius[i]);
     // scope fraction and Sauter mean diameter <d^3>/<d^2> (of i and its scope within Rs)
@@ -301,6 +309,7 @@ void FixDSMCBubble::build_scopes() {
         const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
         if (!(dx * dx + dy * dy + dz * dz < rs * rs)) continue;
       }
+      ++sc.inside;
       const double r = radius[j];
       solid += 4.0 / 3.0 * M_PI * r * r * r;
       d2 += 4.0 * r * r;
@@ -355,12 +364,21 @@ int FixDSMCBubble::count_substeps() {
     const int i = sc.i;
     const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
     const double n_reach = std::ceil((speed + vmax_all) * dt * reach);
-    if (sc.weight * (speed + vmax) * dt <= local_step_ && n_reach <= 1) {
+    // the seed's acceptance c N_V / (2 V_s) w |g| dt over a Verlet list of N_V partners of which
+    // N_in are within Rs is c N_V / N_in times the share of f_i dt one draw carries: the
+    // sub-steps count that, so that an acceptance stays as far below 1 as the impact model's
+    const int nscope = sc.end - sc.begin;
+    double scale = 1.0;
+    if (uses_positions()) scale = acceptance_factor() * double(nscope) / double(std::max(sc.inside, 1));
+    if ((uses_positions() ? sc.weight * (speed + vmax) * dt * scale
+                          : sc.weight * (speed + vmax) * dt) <= local_step_ &&
+        n_reach <= 1) {
       sc.substeps = 1;
       sc.dt_sub = dt;
       continue;
     }
     double s1[3] = {0, 0, 0}, s2 = 0, weight = sc.weight;
+    int now = 0;
     if (reach > 0) weight = 0;  // the seed's model: the partners within Rs now
     for (int k = sc.begin; k < sc.end; ++k) {
       const double w = scope_weights_[std::size_t(k)];
@@ -369,6 +387,7 @@ int FixDSMCBubble::count_substeps() {
         const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
         if (!((dx * dx + dy * dy + dz * dz) * reach * reach < 1.0)) continue;
         weight += w;
+        ++now;
       }
       const double *vj = v[j];
       s1[0] += w * vj[0];
@@ -379,7 +398,8 @@ int FixDSMCBubble::count_substeps() {
     const double *vi = v[i];
     const double g2 = weight * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]) -
                       2.0 * (vi[0] * s1[0] + vi[1] * s1[1] + vi[2] * s1[2]) + s2;
-    const double f = std::sqrt(std::max(0.0, weight * g2));
+    double f = std::sqrt(std::max(0.0, weight * g2));
+    if (uses_positions()) f *= acceptance_factor() * double(nscope) / double(std::max(now, 1));
     const double n = std::max(std::ceil(f * dt / local_step_), n_reach);
     sc.substeps = std::max(1, int(std::min(n, double(max_substeps_))));
     sc.dt_sub = dt / sc.substeps;
@@ -404,8 +424,8 @@ bool FixDSMCBubble::near_process_boundary(const double *xi) const {
 }
 
 void FixDSMCBubble::find_nearest() {
-  // positions are fixed within a step: the nearest partner of the scope (the first in id order
-  // at equal distance, so the same on any layout), kept if it overlaps, for bubbles of St < 1
+  // the nearest partner of the scope at the end of the step (the first in id order at equal
+  // distance, so the same on any layout), kept if it overlaps, for bubbles of St < 1
   // (nearest_neighbour) or near a process boundary (boundary_nearest, seed §4.4.2)
   double **x = atom->x;
   const double *radius = atom->radius, *rmass = atom->rmass;
@@ -487,7 +507,7 @@ void FixDSMCBubble::propose(int round, int rounds) {
         const double gn = g[0] * nc[0] + g[1] * nc[1] + g[2] * nc[2];  // |r| (g.n)
         const double r2 = nc[0] * nc[0] + nc[1] * nc[1] + nc[2] * nc[2];
         const double p2 = pscale * pscale * g2;
-        max_probability2_ = std::max(max_probability2_, p2);
+        if (gn > 0 && r2 < rs2) max_probability2_ = std::max(max_probability2_, p2);
         accepted = gn > 0 && r2 < rs2 && u * u < p2;
         if (accepted) {
           const double len = std::sqrt(r2);
@@ -502,8 +522,9 @@ void FixDSMCBubble::propose(int round, int rounds) {
       const int jn = scope_partners_[std::size_t(nearest_[s])];
       double nn[3];
       for (int d = 0; d < 3; ++d) nn[d] = x[jn][d] - x[i][d] + (v[i][d] - v[jn][d]) * back;
+      // (still overlapping at the end of this round: earlier rounds may have moved them)
       const double len = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
-      if (!(len > 0)) continue;
+      if (!(len > 0) || len >= atom->radius[i] + atom->radius[jn]) continue;
       for (double &c : nn) c /= len;
       const double gn = (v[i][0] - v[jn][0]) * nn[0] + (v[i][1] - v[jn][1]) * nn[1] +
                         (v[i][2] - v[jn][2]) * nn[2];

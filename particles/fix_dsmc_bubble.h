@@ -17,6 +17,7 @@ FixStyle(dsmc/bubble,FixDSMCBubble);
 #ifndef LMP_FIX_DSMC_BUBBLE_H
 #define LMP_FIX_DSMC_BUBBLE_H
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -82,7 +83,7 @@ class FixDSMCBubble : public Fix {
   Nearest nearest_mode_ = Nearest::automatic;
   double tau_liquid_ = 0, mu_liquid_ = 0;  // given
   class FixBubbleForces *forces_ = nullptr;
-  double stokes_d_ = -1, stokes_rho_ = -1, stokes_ = 0;  // the last St asked for, cached
+  std::vector<std::array<double, 3>> stokes_cache_;  // (d, rho, St) met so far (few sizes)
   bool nearest_on() const;
   double stokes_number(double d, double rho);
   std::vector<int> nearest_;  // per scope: the nearest partner (index in scope_partners_) if
@@ -100,6 +101,7 @@ class FixDSMCBubble : public Fix {
     int i;              // local index
     int begin, end;     // range in scope_partners_
     int substeps;       // n_i = ceil(f_i dt / local_step)
+    int inside;         // partners within Rs at the rebuild (of the Verlet list for seed)
     double weight;      // sum of the partners' weights pi d_ij^2 g_ij / V_s
     double weight_max;  // the largest of them
     double dt_sub;      // dt / n_i

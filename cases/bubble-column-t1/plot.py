@@ -42,7 +42,8 @@ def lammps_thermo(path):
             except ValueError:
                 names = None
                 continue
-            rows.append((values[1], values[2], values[names.index("f_sparger[1]")]))
+            rise = values[names.index("c_rise")] if "c_rise" in names else float("nan")
+            rows.append((values[1], values[2], values[names.index("f_sparger[1]")], rise))
         elif names and words[:1] == ["Loop"]:
             names = None
     return rows
@@ -57,13 +58,14 @@ def budget(out, start):
     rows = [r for r in lammps_thermo(path) if r[0] >= start]
     if len(rows) < 2:
         return
-    t0, _, in0 = rows[0]
-    t1, _, in1 = rows[-1]
+    t0, _, in0, _ = rows[0]
+    t1, _, in1, _ = rows[-1]
     rate = (in1 - in0) / (t1 - t0)
     count = np.mean([r[1] for r in rows])
+    rise = np.mean([r[3] for r in rows])
     print("budget over %.1f-%.1f s: %.1f bubbles/s delivered x %.3f s mean residence = %.0f bubbles "
-          "(seed Table 11: %.0f); mean rise speed over the column %.3f m/s"
-          % (t0, t1, rate, count / rate, count, SEED_BUBBLES, H / (count / rate)))
+          "(seed Table 11: %.0f, which needs %.2f s); mean bubble rise velocity %.3f m/s"
+          % (t0, t1, rate, count / rate, count, SEED_BUBBLES, SEED_BUBBLES / rate, rise))
 
 
 def main():

@@ -119,6 +119,11 @@ void CouplingFields::restore(const std::vector<std::vector<double>> &values) {
   have_previous_ = true;
 }
 
+namespace {
+// 1 - pi / (3 sqrt 2): the liquid left by the densest packing of equal spheres
+constexpr double kMinLiquid = 1.0 - 0.74048048969306104;
+}  // namespace
+
 DepositReport CouplingFields::apply(const coupler::FixedArray &deposits, ProjectionSolver &s) {
   const auto &h = c_.grid.spacing;
   const double volume = h[0] * h[1] * h[2];
@@ -132,14 +137,15 @@ DepositReport CouplingFields::apply(const coupler::FixedArray &deposits, Project
     local[0] += gas;
     rep.max_gas_fraction = std::max(rep.max_gas_fraction, gas / volume);
     double eps = 1.0 - gas / volume;
-    if (!(eps > 0) && floor <= 0) {
-      // the gas fills the cell: the liquid equations have no liquid to act on there
-      char m[300];
+    if (!(eps > kMinLiquid) && floor <= 0) {
+      // more gas than spheres can pack (Kepler's 0.7405): the liquid equations would divide
+      // by a vanishing liquid fraction, and the collision step should never let it come to that
+      char m[360];
       std::snprintf(m, sizeof m,
-                    "the bubbles' gas fills cell (%d, %d, %d) (gas fraction %.4g >= 1): "
-                    "over-packed beyond what the collision step prevents; a wider filter "
-                    "([coupling] halo and the LAMMPS filter) spreads it",
-                    i, j, k, gas / volume);
+                    "the bubbles' gas fills %.4g of cell (%d, %d, %d), more than the densest "
+                    "packing of spheres (%.4g): over-packed beyond what the collision step "
+                    "prevents; a wider filter ([coupling] halo and the LAMMPS filter) spreads it",
+                    gas / volume, i, j, k, 1.0 - kMinLiquid);
       throw std::runtime_error(m);
     }
     if (eps < floor) {

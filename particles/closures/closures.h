@@ -265,6 +265,7 @@ inline TerminalRise terminal_velocity(double d, double rho_l, double rho_g, doub
 inline double bubble_stokes_number(double d, double rho_l, double rho_g, double mu_l, double sigma,
                                    double g, DragVariant variant = DragVariant::pure,
                                    double Cvm = kVirtualMassCoefficient) {
+  if (!(rho_g < rho_l)) return INFINITY;  // it does not rise: no liquid time scale of its own
   const double U = terminal_velocity(d, rho_l, rho_g, mu_l, sigma, g, variant).velocity;
   return (rho_g + Cvm * rho_l) * U * U / ((rho_l - rho_g) * g * d);
 }
