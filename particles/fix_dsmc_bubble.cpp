@@ -289,6 +289,11 @@ void FixDSMCBubble::build_scopes() {
   const double rs = pair_->scope();
   const double list_radius = uses_positions() ? rs + neighbor->skin : rs;
   pair_->bin_atoms(groupbit, list_radius);
+  near_.clear();
+  const bool nearest = nearest_on() || boundary_nearest_;
+  double rmax = 0;
+  if (nearest)
+    for (int q = 0; q < atom->nlocal + atom->nghost; ++q) rmax = std::max(rmax, radius[q]);
   for (int b = 0; b < pair_->binned_count(); b++) {
     const int i = pair_->binned_index(b);
     if (i >= atom->nlocal) continue;
@@ -296,7 +301,7 @@ void FixDSMCBubble::build_scopes() {
     // is summed in the same order
     pair_->scope_of(i, candidates_);
     if (candidates_.empty()) continue;
-    Scope sc{i, int(scope_partners_.size()), 0, 1, 0, 0, 0, 0};
+    Scope sc{i, int(scope_partners_.size()), 0, 1, 0, 0, 0, 0, 0, 0};
     // V_s, less the parts beyond non-periodic box faces
     const double vs = scope_volume(x[i], radius[i]);
     // scope fraction and Sauter mean diameter <d^3>/<d^2> (of i and its scope within Rs)
@@ -316,6 +321,16 @@ void FixDSMCBubble::build_scopes() {
       d3 += 8.0 * r * r * r;
     }
     sc.end = int(scope_partners_.size());
+    sc.near_begin = sc.near_end = int(near_.size());
+    if (nearest) {
+      const double reach = radius[i] + rmax + neighbor->skin;
+      for (int k = sc.begin; k < sc.end; ++k) {
+        const int j = scope_partners_[std::size_t(k)];
+        const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+        if (dx * dx + dy * dy + dz * dz < reach * reach) near_.push_back(k);
+      }
+      sc.near_end = int(near_.size());
+    }
     const double phi = solid / vs, sauter = d3 / d2;
     const double g_mono = bubbly::dsmc::g0_ma_ahmadi(phi);
     for (int k = sc.begin; k < sc.end; ++k) {
@@ -324,8 +339,13 @@ void FixDSMCBubble::build_scopes() {
       const double gij =
           bubbly::dsmc::g0_santos(g_mono, phi, 2.0 * radius[i], 2.0 * radius[j], sauter);
       scope_weights_.push_back(M_PI * dij * dij * gij / vs);
-      sc.weight += scope_weights_.back();
       sc.weight_max = std::max(sc.weight_max, scope_weights_.back());
+      if (list_radius > rs) {
+        // the seed's model: the weight of the partners within Rs (count_substeps' first test)
+        const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+        if (!(dx * dx + dy * dy + dz * dz < rs * rs)) continue;
+      }
+      sc.weight += scope_weights_.back();
     }
     scopes_.push_back(sc);
   }
@@ -364,21 +384,20 @@ int FixDSMCBubble::count_substeps() {
     const int i = sc.i;
     const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
     const double n_reach = std::ceil((speed + vmax_all) * dt * reach);
-    // the seed's acceptance c N_V / (2 V_s) w |g| dt over a Verlet list of N_V partners of which
-    // N_in are within Rs is c N_V / N_in times the share of f_i dt one draw carries: the
-    // sub-steps count that, so that an acceptance stays as far below 1 as the impact model's
+    // the seed's acceptance, c N_V / (2 V_s) w_j |g| dt over a Verlet list of N_V partners, is
+    // at most the bound propose() tests first: enough sub-steps that it stays below 1, so that
+    // no draw is capped (a bound on the partners' weights and speeds; visits none of them)
     const int nscope = sc.end - sc.begin;
-    double scale = 1.0;
-    if (uses_positions()) scale = acceptance_factor() * double(nscope) / double(std::max(sc.inside, 1));
-    if ((uses_positions() ? sc.weight * (speed + vmax) * dt * scale
-                          : sc.weight * (speed + vmax) * dt) <= local_step_ &&
-        n_reach <= 1) {
+    double n_accept = 1;
+    if (uses_positions())
+      n_accept = std::ceil(acceptance_factor() * 0.5 * double(nscope) * sc.weight_max *
+                           (speed + vmax_all) * dt);
+    if (sc.weight * (speed + vmax) * dt <= local_step_ && n_reach <= 1 && n_accept <= 1) {
       sc.substeps = 1;
       sc.dt_sub = dt;
       continue;
     }
     double s1[3] = {0, 0, 0}, s2 = 0, weight = sc.weight;
-    int now = 0;
     if (reach > 0) weight = 0;  // the seed's model: the partners within Rs now
     for (int k = sc.begin; k < sc.end; ++k) {
       const double w = scope_weights_[std::size_t(k)];
@@ -387,7 +406,6 @@ int FixDSMCBubble::count_substeps() {
         const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
         if (!((dx * dx + dy * dy + dz * dz) * reach * reach < 1.0)) continue;
         weight += w;
-        ++now;
       }
       const double *vj = v[j];
       s1[0] += w * vj[0];
@@ -398,9 +416,8 @@ int FixDSMCBubble::count_substeps() {
     const double *vi = v[i];
     const double g2 = weight * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]) -
                       2.0 * (vi[0] * s1[0] + vi[1] * s1[1] + vi[2] * s1[2]) + s2;
-    double f = std::sqrt(std::max(0.0, weight * g2));
-    if (uses_positions()) f *= acceptance_factor() * double(nscope) / double(std::max(now, 1));
-    const double n = std::max(std::ceil(f * dt / local_step_), n_reach);
+    const double f = std::sqrt(std::max(0.0, weight * g2));
+    const double n = std::max({std::ceil(f * dt / local_step_), n_reach, n_accept});
     sc.substeps = std::max(1, int(std::min(n, double(max_substeps_))));
     sc.dt_sub = dt / sc.substeps;
     most = std::max(most, sc.substeps);
@@ -437,9 +454,12 @@ void FixDSMCBubble::find_nearest() {
     const double rho = rmass[i] / (M_PI / 6.0 * d * d * d);
     const bool low_stokes = nearest_on() && stokes_number(d, rho) < 1.0;
     if (!low_stokes && !(boundary_nearest_ && near_process_boundary(x[i]))) continue;
+    // the nearest of the scope overlaps only if it is one of those near at the rebuild; if it
+    // is not among them, none overlaps: the same pair as a search of the whole scope
     int best = -1;
     double best2 = 0;
-    for (int k = sc.begin; k < sc.end; ++k) {
+    for (int q = sc.near_begin; q < sc.near_end; ++q) {
+      const int k = near_[std::size_t(q)];
       const int j = scope_partners_[std::size_t(k)];
       const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
       const double r2 = dx * dx + dy * dy + dz * dz;

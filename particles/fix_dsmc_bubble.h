@@ -102,13 +102,18 @@ class FixDSMCBubble : public Fix {
     int begin, end;     // range in scope_partners_
     int substeps;       // n_i = ceil(f_i dt / local_step)
     int inside;         // partners within Rs at the rebuild (of the Verlet list for seed)
-    double weight;      // sum of the partners' weights pi d_ij^2 g_ij / V_s
+    int near_begin, near_end;  // range in near_: the partners that may touch before the rebuild
+    double weight;      // sum of the weights pi d_ij^2 g_ij / V_s of the partners within Rs
     double weight_max;  // the largest of them
     double dt_sub;      // dt / n_i
   };
   std::vector<Scope> scopes_;
   bigint scopes_step_ = -1;  // last step the scopes were used (-1: never built)
   std::vector<int> scope_partners_;
+  // per scope, the partners (indices into scope_partners_) closer than r_i + r_max + skin at the
+  // rebuild: the only ones that can overlap i before the next one (each bubble moves less than
+  // half the skin), so the nearest-neighbour search reads these instead of the whole scope
+  std::vector<int> near_;
   std::vector<double> scope_weights_;  // pi d_ij^2 g_ij / V_s of each partner
   std::vector<uint64_t> candidates_;   // id << 32 | local index, in id order
   void build_scopes();
