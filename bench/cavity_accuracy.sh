@@ -15,7 +15,7 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export WM_PROJECT_DIR="${WM_PROJECT_DIR:-/usr/share/openfoam}"
-ghia="$root/../shared/data"
+ghia="$root/tests/data/ghia1982"
 
 echo "bubbly-flow (projection, ${n}x${n}, to steady state):"
 "$py" "$root/tests/flow/flow_checks.py" --flow "$root/build/flow/bubbly-flow" --root "$root" \

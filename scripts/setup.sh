@@ -33,14 +33,14 @@ fi
 cache="${BUBBLY_CACHE:-$HOME/.cache/bubbly}"
 src_list=/etc/apt/sources.list.d/bubbly-deb-src.sources
 if [ ! -f "$src_list" ]; then
-  log "adding deb-src entry in $src_list"
-  $sudo_cmd tee "$src_list" >/dev/null <<'SRC'
-Types: deb-src
-URIs: http://deb.debian.org/debian
-Suites: bookworm bookworm-updates
-Components: main
-Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
-SRC
+  # the archive this machine already uses for its binary packages
+  uris="$(sed -n 's/^URIs: *//p' /etc/apt/sources.list.d/debian.sources 2>/dev/null | head -n 1)"
+  [ -n "$uris" ] || uris="$(awk '$1 == "deb" { for (i = 2; i <= NF; i++) if ($i ~ /:\/\//) { print $i; exit } }' \
+    /etc/apt/sources.list 2>/dev/null)"
+  [ -n "$uris" ] || { echo "setup: no Debian archive found in /etc/apt (debian.sources or sources.list)" >&2; exit 1; }
+  log "adding deb-src entry in $src_list ($uris)"
+  printf 'Types: deb-src\nURIs: %s\nSuites: bookworm bookworm-updates\nComponents: main\nSigned-By: /usr/share/keyrings/debian-archive-keyring.gpg\n' \
+    "$uris" | $sudo_cmd tee "$src_list" >/dev/null
   $sudo_cmd apt-get update -qq
 fi
 

@@ -64,7 +64,7 @@ def cavity(args, work):
         print("FAIL: no steady state")
         return 1
     script = os.path.join(args.root, "cases", "cavity", "centrelines.py")
-    ghia = os.path.join(args.root, "..", "shared", "data")
+    ghia = os.path.join(args.root, "tests", "data", "ghia1982")
     p = subprocess.run([sys.executable, script, out, "--compare", ghia, "--re", str(args.re),
                         "--tolerance", str(args.tolerance)], stdout=subprocess.PIPE, text=True)
     print("\n".join(p.stdout.splitlines()[-2:]))
