@@ -12,7 +12,9 @@
 #include "domain.h"
 #include "error.h"
 #include "filter/polynomial_filter.h"
+#include "fix_bubble_forces.h"
 #include "lammps.h"
+#include "modify.h"
 #include "neighbor.h"
 #include "update.h"
 #include "utils.h"
@@ -165,6 +167,20 @@ void FixBubbleCouple::start() {
   mine.fields_out = fields_out_;
   mine.fields_in = fields_in_;
   mine.selftest = selftest_;
+  // what the bubble forces on this coupling state of the liquid, for the handshake to compare
+  forces_.clear();
+  for (int f = 0; f < modify->nfix; ++f)
+    if (auto *forces = dynamic_cast<FixBubbleForces *>(modify->fix[f]))
+      if (forces->couple() == this) forces_.push_back(forces);
+  for (const FixBubbleForces *forces : forces_) {
+    double rho = 0, mu = 0;
+    std::array<double, 3> g{0, 0, 0};
+    bool g_stated = false;
+    forces->stated_liquid(rho, mu, g, g_stated);
+    if (rho > 0) mine.liquid_density = rho;
+    if (mu > 0) mine.liquid_viscosity = mu;
+    if (g_stated) mine.gravity = g, mine.gravity_stated = true;
+  }
   // a run read from a restart file resumes after flow step ntimestep / N_i
   block_ = update->ntimestep / substeps_;
   mine.first_step = long(block_);
@@ -178,6 +194,9 @@ void FixBubbleCouple::start() {
   } catch (const cpl::Error &e) {
     fail(e);
   }
+  // the liquid is stated once, in the case file: the bubble forces on this coupling take it
+  for (FixBubbleForces *forces : forces_)
+    forces->adopt_liquid(flow.liquid_density, flow.liquid_viscosity, flow.gravity);
   grid_.cells = flow.cells;
   grid_.origin = flow.domain_lo;
   for (int d = 0; d < 3; ++d)

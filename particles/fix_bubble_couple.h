@@ -52,6 +52,7 @@ class FixBubbleCouple : public Fix {
   double substep_weight() const { return 1.0 / substeps_; }
 
  private:
+  std::vector<class FixBubbleForces *> forces_;  // the bubble forces on this coupling
   void start();
   bool layout_changed();
   void rebuild();

@@ -20,9 +20,9 @@ namespace cl = bubbly::closures;
 
 namespace {
 const char *kUsage =
-    "fix ID group bubble/forces liquid_density RHO viscosity MU surface_tension SIGMA gravity GX "
-    "GY GZ [integrator euler|rk4] [drag pure|slightly_contaminated|contaminated|none] [swarm "
-    "yes|no] [lift yes|no] [virtual_mass C] [wall_lubrication tomiyama1998|frank2008|none] "
+    "fix ID group bubble/forces surface_tension SIGMA [liquid_density RHO] [viscosity MU] "
+    "[gravity GX GY GZ] [integrator euler|rk4] [drag pure|slightly_contaminated|contaminated|none] [swarm "
+    "yes|local|no] [lift yes|no] [virtual_mass C] [wall_lubrication tomiyama1998|frank2008|none] "
     "[couple FIX-ID] (see particles/doc/fix_bubble_forces.md)";
 }
 
@@ -44,16 +44,17 @@ FixBubbleForces::FixBubbleForces(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
     error->all(FLERR, fmt::format("Illegal fix bubble/forces {} {}: use yes or no", key, text));
     return false;
   };
-  bool have_gravity = false;
   for (int iarg = 3; iarg < narg;) {
     const std::string key = arg[iarg];
     if (key == "liquid_density") {
       need(iarg, 1);
       rho_l_ = positive("liquid_density", arg[iarg + 1]);
+      stated_rho_ = true;
       iarg += 2;
     } else if (key == "viscosity") {
       need(iarg, 1);
       mu_l_ = positive("viscosity", arg[iarg + 1]);
+      stated_mu_ = true;
       iarg += 2;
     } else if (key == "surface_tension") {
       need(iarg, 1);
@@ -63,7 +64,7 @@ FixBubbleForces::FixBubbleForces(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
       need(iarg, 3);
       for (int d = 0; d < 3; ++d)
         gravity_[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
-      have_gravity = true;
+      stated_gravity_ = true;
       iarg += 4;
     } else if (key == "integrator") {
       need(iarg, 1);
@@ -91,7 +92,13 @@ FixBubbleForces::FixBubbleForces(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
       iarg += 2;
     } else if (key == "swarm") {
       need(iarg, 1);
-      swarm_ = yes_no("swarm", arg[iarg + 1]);
+      const std::string v = arg[iarg + 1];
+      // yes: the other bubbles' gas (the default); local: the grid's gas fraction at the bubble,
+      // its own share included, as a filtered Euler-Lagrange code reads it
+      if (v != "yes" && v != "local" && v != "no")
+        error->all(FLERR, fmt::format("Illegal fix bubble/forces swarm {}: use yes, local or no", v));
+      swarm_ = v != "no";
+      swarm_local_ = v == "local";
       iarg += 2;
     } else if (key == "lift") {
       need(iarg, 1);
@@ -127,13 +134,14 @@ FixBubbleForces::FixBubbleForces(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
                  fmt::format("Illegal fix bubble/forces keyword '{}': expected {}", key, kUsage));
     }
   }
-  if (rho_l_ <= 0 || mu_l_ <= 0 || sigma_ <= 0 || !have_gravity)
-    error->all(FLERR, fmt::format("Illegal fix bubble/forces: liquid_density, viscosity, "
-                                  "surface_tension and gravity are required; {}",
-                                  kUsage));
+  // the liquid's density, viscosity and gravity come from bubbly-flow's case file when coupled
+  // (init checks that they are stated otherwise); the surface tension only the bubbles need
+  if (sigma_ <= 0)
+    error->all(FLERR,
+               fmt::format("Illegal fix bubble/forces: surface_tension is required; {}", kUsage));
   time_integrate = 1;
   vector_flag = 1;
-  size_vector = 3;
+  size_vector = 6;
   global_freq = 1;
   extvector = 0;
 }
@@ -152,9 +160,16 @@ void FixBubbleForces::init() {
     couple_ = dynamic_cast<FixBubbleCouple *>(modify->fix[f]);
     break;
   }
-  if (couple_id_ && !couple_)
-    error->all(FLERR, fmt::format("Fix bubble/forces couple {}: no fix bubble/couple with that ID",
+  const bool alone = couple_id_ && strcmp(couple_id_, "none") == 0;
+  if (alone) couple_ = nullptr;
+  if (couple_id_ && !couple_ && !alone)
+    error->all(FLERR, fmt::format("Fix bubble/forces couple {}: no fix bubble/couple with that ID "
+                                  "(or none: a quiescent liquid)",
                                   couple_id_));
+  if (!couple_ && (!stated_rho_ || !stated_mu_ || !stated_gravity_))
+    error->all(FLERR, fmt::format("Fix bubble/forces without a coupled bubbly-flow ({}) needs "
+                                  "liquid_density, viscosity and gravity in its arguments",
+                                  alone ? "couple none" : "no fix bubble/couple"));
   for (int f = 0; f < modify->nfix; ++f)
     if (modify->fix[f] != this && modify->fix[f]->time_integrate &&
         (modify->fix[f]->groupbit & groupbit))
@@ -197,9 +212,10 @@ void FixBubbleForces::liquid_at(const double x[3], Liquid &l) const {
 }
 
 void FixBubbleForces::acceleration(const double x[3], const double v[3], double d, double m,
-                                   double a[3], double pressure_force[3]) const {
+                                   double a[3], double pressure_force[3], double *u_up) const {
   Liquid l;
   liquid_at(x, l);
+  if (u_up) *u_up = -cl::detail::dot(l.u, gravity_) / std::sqrt(cl::detail::dot(gravity_, gravity_));
   const double V = cl::sphere_volume(d);
   const double rho_g = m / V;
   const double g = std::sqrt(cl::detail::dot(gravity_, gravity_));
@@ -217,7 +233,7 @@ void FixBubbleForces::acceleration(const double x[3], const double v[3], double 
       // the swarm is the other bubbles: a bubble's own filtered gas fraction is taken out, so a
       // single bubble meets the single-bubble drag whatever the grid and filter
       double eps_l = l.eps_l;
-      if (couple_ && couple_->coupled())
+      if (couple_ && couple_->coupled() && !swarm_local_)
         eps_l = std::min(1.0, eps_l + V * couple_->self_fraction_per_volume(x));
       Cd *= cl::swarm_drag_factor(eps_l, Eo);
     }
@@ -264,21 +280,27 @@ void FixBubbleForces::initial_integrate(int) {
   for (int i = 0; i < atom->nlocal; ++i)
     if (mask[i] & groupbit) order_.emplace_back(atom->tag[i], i);
   std::sort(order_.begin(), order_.end());
+  const double g = std::sqrt(cl::detail::dot(gravity_, gravity_));
+  for (double &sum : rise_sums_) sum = 0;
   for (const auto &entry : order_) {
     const int i = entry.second;
     const double d = 2.0 * radius[i], m = rmass[i];
     const double x0[3] = {x[i][0], x[i][1], x[i][2]}, v0[3] = {v[i][0], v[i][1], v[i][2]};
-    double x1[3], v1[3], fp[3];
+    double x1[3], v1[3], fp[3], u_up = 0;
+    if (g > 0) {
+      rise_sums_[0] += 1;
+      rise_sums_[1] -= cl::detail::dot(v0, gravity_) / g;
+    }
     if (!rk4_) {
       double a[3];
-      acceleration(x0, v0, d, m, a, fp);
+      acceleration(x0, v0, d, m, a, fp, g > 0 ? &u_up : nullptr);
       for (int k = 0; k < 3; ++k) {
         v1[k] = v0[k] + dt * a[k];
         x1[k] = x0[k] + dt * v1[k];
       }
     } else {
       double a1[3], a2[3], a3[3], a4[3], p1[3], p2[3], p3[3], p4[3], xs[3], vs[3];
-      acceleration(x0, v0, d, m, a1, p1);
+      acceleration(x0, v0, d, m, a1, p1, g > 0 ? &u_up : nullptr);
       for (int k = 0; k < 3; ++k) {
         xs[k] = x0[k] + 0.5 * dt * v0[k];
         vs[k] = v0[k] + 0.5 * dt * a1[k];
@@ -303,6 +325,7 @@ void FixBubbleForces::initial_integrate(int) {
         fp[k] = (p1[k] + 2.0 * p2[k] + 2.0 * p3[k] + p4[k]) / 6.0;
       }
     }
+    if (g > 0) rise_sums_[2] += u_up;
     double reaction[3];
     for (int k = 0; k < 3; ++k) {
       const double f_int = m * (v1[k] - v0[k]) / dt - m * gravity_[k] - fp[k];
@@ -321,11 +344,35 @@ void FixBubbleForces::post_run() {
 }
 
 double FixBubbleForces::compute_vector(int n) {
-  // the interphase impulse on the bubbles since the fix was defined, N s (x, y, z): minus what
-  // the liquid received
+  // 0-2: the interphase impulse on the bubbles since the fix was defined, N s (x, y, z): minus
+  // what the liquid received. 3-5, at the start of the last step and along -gravity: the
+  // bubbles' mean rise velocity, the liquid's mean velocity at them and the mean slip (the
+  // residence-time budget: a bubble rises at the liquid's velocity plus its slip)
+  if (n >= 3) {
+    double all[3];
+    MPI_Allreduce(rise_sums_, all, 3, MPI_DOUBLE, MPI_SUM, world);
+    if (all[0] == 0) return 0.0;
+    const double rise = all[1] / all[0], liquid = all[2] / all[0];
+    return n == 3 ? rise : n == 4 ? liquid : rise - liquid;
+  }
   double all = 0;
   MPI_Allreduce(&impulse_[n], &all, 1, MPI_DOUBLE, MPI_SUM, world);
   return all;
+}
+
+void FixBubbleForces::stated_liquid(double &rho_l, double &mu_l, std::array<double, 3> &g,
+                                    bool &gravity_stated) const {
+  rho_l = stated_rho_ ? rho_l_ : 0.0;
+  mu_l = stated_mu_ ? mu_l_ : 0.0;
+  for (int d = 0; d < 3; ++d) g[std::size_t(d)] = stated_gravity_ ? gravity_[d] : 0.0;
+  gravity_stated = stated_gravity_;
+}
+
+void FixBubbleForces::adopt_liquid(double rho_l, double mu_l, const std::array<double, 3> &g) {
+  // the handshake has compared what this input states with the case: take the case's values
+  rho_l_ = rho_l;
+  mu_l_ = mu_l;
+  for (int d = 0; d < 3; ++d) gravity_[d] = g[std::size_t(d)];
 }
 
 double FixBubbleForces::stokes_number(double d, double rho_g) const {

@@ -14,6 +14,7 @@ FixStyle(bubble/forces,FixBubbleForces);
 #ifndef LMP_FIX_BUBBLE_FORCES_H
 #define LMP_FIX_BUBBLE_FORCES_H
 
+#include <array>
 #include <utility>
 #include <vector>
 
@@ -35,6 +36,13 @@ class FixBubbleForces : public Fix {
   // with its drag and virtual mass (closures.h bubble_stokes_number); +inf without drag.
   // fix dsmc/bubble asks for it (Algorithm 3.1 line 13), so the liquid is typed once
   double stokes_number(double d, double rho_g) const;
+  // The liquid is stated once, in bubbly-flow's case file ([fluid]). fix bubble/couple puts
+  // what this input states into its handshake (0 / false: not stated), where a mismatch fails
+  // on both sides, then hands the case's values over.
+  void stated_liquid(double &rho_l, double &mu_l, std::array<double, 3> &gravity,
+                     bool &gravity_stated) const;
+  void adopt_liquid(double rho_l, double mu_l, const std::array<double, 3> &gravity);
+  const class FixBubbleCouple *couple() const { return couple_; }
 
  private:
   // the liquid at a bubble: velocity, pressure gradient, material derivative, vorticity, eps_l
@@ -43,12 +51,14 @@ class FixBubbleForces : public Fix {
   };
   void liquid_at(const double x[3], Liquid &l) const;
   // dv/dt of one bubble (virtual mass moved to the left-hand side), and the pressure force
+  // (u_up, if given: the liquid's velocity at the bubble along -gravity)
   void acceleration(const double x[3], const double v[3], double d, double m, double a[3],
-                    double pressure_force[3]) const;
+                    double pressure_force[3], double *u_up = nullptr) const;
 
   double rho_l_ = 0, mu_l_ = 0, sigma_ = 0, gravity_[3] = {0, 0, 0};
+  bool stated_rho_ = false, stated_mu_ = false, stated_gravity_ = false;  // in this input
   bubbly::closures::DragVariant drag_ = bubbly::closures::DragVariant::pure;
-  bool drag_on_ = true, swarm_ = true, lift_ = true, wall_ = true;
+  bool drag_on_ = true, swarm_ = true, swarm_local_ = false, lift_ = true, wall_ = true;
   bubbly::closures::WallCoefficient wall_form_ = bubbly::closures::WallCoefficient::tomiyama1998;
   double cvm_ = bubbly::closures::kVirtualMassCoefficient;
   bool rk4_ = false;
@@ -59,6 +69,9 @@ class FixBubbleForces : public Fix {
   std::vector<std::pair<tagint, int>> order_;  // (id, local index) of the group's bubbles
   bubbly::PhaseTimer timer_;
   double impulse_[3] = {0, 0, 0};  // interphase impulse on the bubbles so far, N s (this rank)
+  // this rank's sums over the group at the start of the last step: bubbles, their velocity and
+  // the liquid's at them along -gravity (the split rise = liquid + slip of f_ID[4..6])
+  double rise_sums_[3] = {0, 0, 0};
 };
 
 }  // namespace LAMMPS_NS

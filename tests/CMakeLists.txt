@@ -125,6 +125,9 @@ bubbly_flow_check(flow_variable_liquid_fraction "mpi;regression" porosity --rank
 bubbly_flow_check(flow_channel_poiseuille "regression" channel --cells 8 16 --tolerance 0.01)
 bubbly_flow_check(flow_outlet_patch_mass "mpi;regression" outlet-patch --ranks 1 3 4 --tolerance 1e-8
                   --imbalance 1e-10)
+# an output that cannot be written (the field index on a full disk) ends the run with the file
+# and the cause, and the index written before stays whole
+bubbly_flow_check(flow_output_disk_full "mpi;failure" disk-full --ranks 2)
 
 # the same validation with [solver] scheme = "simple" (seed §3.3.1): the cavity at 10x the
 # explicit viscous time-step limit (CFL > 1), the spatial order at a small dt (backward Euler
@@ -245,6 +248,13 @@ add_test(NAME coupling_single_bubble
                  --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/single-bubble
                  --steps 250 --layouts 1:1 8:3)
 set_tests_properties(coupling_single_bubble PROPERTIES LABELS "mpi;regression" TIMEOUT 1800)
+# the liquid is stated once (the case file): a LAMMPS input that restates it differently stops
+# both programs at the handshake, naming both values
+add_test(NAME coupling_failure_liquid_mismatch
+         COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/single_bubble.py --liquid-mismatch
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                 --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/single-bubble)
+set_tests_properties(coupling_failure_liquid_mismatch PROPERTIES LABELS "mpi;failure" TIMEOUT 120)
 
 # the T1 bubble column, shortened (2.5 s at 10 mm cells: the plume has reached the top and liquid
 # flows back in through the slits; without the outlets' backflow guard the run diverges at ~2 s)
@@ -316,6 +326,8 @@ bubbly_lammps_error(wall_error_periodic_face "face zhi is periodic; a wall needs
                     "fix w all bubble/wall zhi")
 bubbly_lammps_error(wall_error_unknown_face "face 'top': expected fix ID group bubble/wall FACE"
                     "fix w all bubble/wall top")
+bubbly_lammps_error(forces_error_swarm_choice "swarm maybe: use yes, local or no"
+                    "fix f all bubble/forces liquid_density 1000 viscosity 1e-3 surface_tension 0.07 gravity 0 0 -9.81 swarm maybe")
 bubbly_lammps_error(inject_error_pitch_below_diameter "the pitch 0.003 is below the bubble diameter 0.004"
                     "fix s all bubble/inject diameter 0.004 density 1 square 3 0.003 0.05 0.05 0.01 flow 1e-6")
 bubbly_lammps_error(inject_error_ghost_cutoff "r \\+ r_max \\+ skin = 0.005 m of the point, but the ghost cut-off .* is 0.002 m: use comm_modify cutoff 0.005"

@@ -29,7 +29,8 @@ SEED_PEAK = (0.20, 0.25)    # seed Fig. 11, the time-averaged peak near x/L = 0.
 
 
 def lammps_thermo(path):
-    """(time, atoms, inserted) rows of in.column's thermo output."""
+    """(time, atoms, inserted, rise, liquid, slip) rows of in.column's thermo output (nan for a
+    column the log does not have)."""
     rows, names = [], None
     for line in open(path):
         words = line.split()
@@ -42,8 +43,11 @@ def lammps_thermo(path):
             except ValueError:
                 names = None
                 continue
-            rise = values[names.index("c_rise")] if "c_rise" in names else float("nan")
-            rows.append((values[1], values[2], values[names.index("f_sparger[1]")], rise))
+            def column(name):
+                return values[names.index(name)] if name in names else float("nan")
+            # the mean rise velocity, and (fix bubble/forces) the liquid's at the bubbles and slip
+            rows.append((values[1], values[2], values[names.index("f_sparger[1]")],
+                         column("c_rise"), column("f_forces[5]"), column("f_forces[6]")))
         elif names and words[:1] == ["Loop"]:
             names = None
     return rows
@@ -58,14 +62,19 @@ def budget(out, start):
     rows = [r for r in lammps_thermo(path) if r[0] >= start]
     if len(rows) < 2:
         return
-    t0, _, in0, _ = rows[0]
-    t1, _, in1, _ = rows[-1]
+    t0, in0 = rows[0][0], rows[0][2]
+    t1, in1 = rows[-1][0], rows[-1][2]
     rate = (in1 - in0) / (t1 - t0)
     count = np.mean([r[1] for r in rows])
-    rise = np.mean([r[3] for r in rows])
+    rise, liquid, slip = (np.mean([r[c] for r in rows]) for c in (3, 4, 5))
     print("budget over %.1f-%.1f s: %.1f bubbles/s delivered x %.3f s mean residence = %.0f bubbles "
           "(seed Table 11: %.0f, which needs %.2f s); mean bubble rise velocity %.3f m/s"
           % (t0, t1, rate, count / rate, count, SEED_BUBBLES, SEED_BUBBLES / rate, rise))
+    # in a steady column the number-weighted mean rise velocity is the rise height over the
+    # mean residence, so the count splits into what the liquid carries and the bubbles' slip
+    if not np.isnan(slip):
+        print("  rise velocity %.3f m/s = liquid at the bubbles %.3f + slip %.3f m/s (a lone 4 mm "
+              "bubble slips at 0.237 m/s)" % (liquid + slip, liquid, slip))
 
 
 def main():

@@ -85,6 +85,10 @@ std::string Handshake::to_text() const {
   s << "fields_in " << format_fields(fields_in) << "\n";
   s << "selftest " << (selftest ? 1 : 0) << "\n";
   s << "first_step " << first_step << "\n";
+  s << "liquid_density " << liquid_density << "\n";
+  s << "liquid_viscosity " << liquid_viscosity << "\n";
+  s << "gravity " << gravity[0] << " " << gravity[1] << " " << gravity[2] << "\n";
+  s << "gravity_stated " << (gravity_stated ? 1 : 0) << "\n";
   return s.str();
 }
 
@@ -136,6 +140,17 @@ Handshake Handshake::from_text(const std::string &text) {
       h.fields_in = fields();
     else if (key == "first_step")
       ls >> h.first_step;
+    else if (key == "liquid_density")
+      ls >> h.liquid_density;
+    else if (key == "liquid_viscosity")
+      ls >> h.liquid_viscosity;
+    else if (key == "gravity")
+      ls >> h.gravity[0] >> h.gravity[1] >> h.gravity[2];
+    else if (key == "gravity_stated") {
+      int v = 0;
+      ls >> v;
+      h.gravity_stated = v != 0;
+    }
     else if (key == "selftest") {
       int v = 0;
       ls >> v;
@@ -187,6 +202,23 @@ std::string compare_handshakes(const Handshake &f, const Handshake &p) {
       << (f.first_step > 0 ? " (its --restart checkpoint)" : "") << "; " << pn
       << " starts after flow step " << p.first_step
       << " (its timestep / substeps); restart both from the same coupled checkpoint\n";
+  // the liquid is stated once, in the case file; an input that states it too must agree
+  const std::string once = "; state it once: drop the keyword, the fix takes the case's value\n";
+  if (p.liquid_density > 0 && !close(f.liquid_density, p.liquid_density, f.liquid_density))
+    m << "  liquid density: " << fn << " has " << num(f.liquid_density)
+      << " kg/m^3 ([fluid] density); " << pn << " has " << num(p.liquid_density)
+      << " (fix bubble/forces liquid_density)" << once;
+  if (p.liquid_viscosity > 0 && !close(f.liquid_viscosity, p.liquid_viscosity, f.liquid_viscosity))
+    m << "  liquid viscosity: " << fn << " has " << num(f.liquid_viscosity)
+      << " Pa s ([fluid] viscosity); " << pn << " has " << num(p.liquid_viscosity)
+      << " (fix bubble/forces viscosity)" << once;
+  double g = 0;
+  for (int d = 0; d < 3; ++d) g = std::max(g, std::fabs(f.gravity[d]));
+  if (p.gravity_stated && !(close(f.gravity[0], p.gravity[0], g) &&
+                            close(f.gravity[1], p.gravity[1], g) &&
+                            close(f.gravity[2], p.gravity[2], g)))
+    m << "  gravity: " << fn << " has " << vec3(f.gravity) << " m/s^2 ([fluid] gravity); " << pn
+      << " has " << vec3(p.gravity) << " (fix bubble/forces gravity)" << once;
   if (f.selftest != p.selftest)
     m << "  self-test mode: " << fn << " has " << (f.selftest ? "on" : "off") << "; " << pn
       << " has " << (p.selftest ? "on" : "off") << "\n";

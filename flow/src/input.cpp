@@ -1,6 +1,7 @@
 #include "input.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace bubbly::flow {
@@ -159,6 +160,7 @@ double Input::real(const std::string &section, const std::string &key,
   } else {
     fail(section, key, "expected a number (" + meaning + ")");
   }
+  finite(section, key, v, meaning);
   if (!in_bounds(v, bounds)) {
     std::ostringstream m;
     m << "value " << v << " out of range: must be " << describe_bounds(bounds) << " (" << meaning
@@ -166,6 +168,17 @@ double Input::real(const std::string &section, const std::string &key,
     fail(section, key, m.str());
   }
   return v;
+}
+
+void Input::finite(const std::string &section, const std::string &key, double v,
+                   const std::string &meaning) const {
+  // nan and inf are valid TOML floats, but no quantity of a case is one: refuse them here,
+  // rather than as a diverged solver or a silent never later
+  if (!std::isfinite(v)) {
+    std::ostringstream m;
+    m << "value " << v << " is not a finite number (" << meaning << ")";
+    fail(section, key, m.str());
+  }
 }
 
 long Input::integer(const std::string &section, const std::string &key,
@@ -208,6 +221,7 @@ std::array<double, 3> Input::real3(const std::string &section, const std::string
   for (std::size_t d = 0; d < 3; ++d) {
     auto x = (*arr)[d].value<double>();
     if (!x) fail(section, key, "expected three numbers [x, y, z] (" + meaning + ")");
+    finite(section, key, *x, meaning);
     v[d] = *x;
   }
   return v;
@@ -224,6 +238,7 @@ std::array<double, 2> Input::real2(const std::string &section, const std::string
   for (std::size_t d = 0; d < 2; ++d) {
     auto x = (*arr)[d].value<double>();
     if (!x) fail(section, key, "expected two numbers [a, b] (" + meaning + ")");
+    finite(section, key, *x, meaning);
     v[d] = *x;
   }
   return v;
@@ -244,7 +259,7 @@ std::array<int, 3> Input::int3(const std::string &section, const std::string &ke
     if (!in_bounds(double(x->get()), bounds) || x->get() > (1 << 30))
       fail(section, key,
            "value " + std::to_string(x->get()) + " out of range: must be " +
-               describe_bounds(bounds) + " (" + meaning + ")");
+               describe_bounds(bounds) + " and at most 2^30 = 1073741824 (" + meaning + ")");
     v[d] = int(x->get());
   }
   return v;

@@ -35,6 +35,9 @@ class Input {
 
   double real(const std::string &section, const std::string &key, std::optional<double> fallback,
               Bounds bounds, const std::string &meaning);
+  // fails naming the key unless v is finite
+  void finite(const std::string &section, const std::string &key, double v,
+              const std::string &meaning) const;
   long integer(const std::string &section, const std::string &key, std::optional<long> fallback,
                Bounds bounds, const std::string &meaning);
   bool boolean(const std::string &section, const std::string &key, std::optional<bool> fallback,

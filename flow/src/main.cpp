@@ -315,7 +315,18 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
       for (std::size_t d = 0; d < 3 && d < attrs["liquid_impulse"].size(); ++d)
         liquid_impulse[d] = attrs["liquid_impulse"][d];
     }
-    first_step = long(attrs["step"][0]);
+    // a checkpoint's step is a whole number of flow steps, before the run's last one
+    const double saved_step = attrs["step"].empty() ? -1.0 : attrs["step"][0];
+    if (!(saved_step >= 0) || saved_step != std::floor(saved_step))
+      throw flow::InputError("--restart " + restart_path + ": its step attribute " +
+                             std::to_string(saved_step) + " is not a whole number >= 0 (not a "
+                             "checkpoint of bubbly-flow, or damaged)");
+    first_step = long(saved_step);
+    if (first_step >= c.steps)
+      throw flow::InputError("--restart " + restart_path + " is at step " +
+                             std::to_string(first_step) + ", but the case ends at time.steps = " +
+                             std::to_string(c.steps) + ": nothing to run (set time.steps above " +
+                             std::to_string(first_step) + ")");
     solver->set_clock(attrs["time"][0], long(attrs["solver_steps"][0]));
     solver->refresh();
     if (rank == 0)
@@ -338,6 +349,9 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
     h.fields_in = c.coupling.fields_in;
     h.selftest = c.selftest.enabled;
     h.first_step = first_step;
+    h.liquid_density = c.fluid.density;
+    h.liquid_viscosity = c.fluid.viscosity;
+    h.gravity = c.fluid.gravity;
     link->handshake(h);
     link->rebuild_map(mine);
   }

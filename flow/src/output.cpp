@@ -2,7 +2,9 @@
 
 #include <hdf5.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -20,8 +22,10 @@ FieldWriter::FieldWriter(MPI_Comm comm, std::string directory, const std::array<
 }
 
 namespace {
-void check(herr_t e, const char *what) {
-  if (e < 0) throw std::runtime_error(std::string("HDF5 output failed: ") + what);
+void check(herr_t e, const char *what, const std::string &path = "") {
+  if (e < 0)
+    throw std::runtime_error(std::string("HDF5 ") + (path.empty() ? "output" : path) +
+                             " failed: " + what);
 }
 void attribute(hid_t obj, const char *name, const double *v, hsize_t n) {
   hid_t space = H5Screate_simple(1, &n, nullptr);
@@ -54,7 +58,7 @@ void write_cell_file(MPI_Comm comm, const std::string &path, const std::array<in
     check(H5Sselect_hyperslab(filespace, H5S_SELECT_SET, start, nullptr, count, nullptr), "select");
     hid_t memspace = H5Screate_simple(3, count, nullptr);
     check(H5Dwrite(dset, H5T_NATIVE_DOUBLE, memspace, filespace, xfer, d.values.data()),
-          d.name.c_str());
+          ("writing dataset " + d.name).c_str(), tmp_path);
     H5Sclose(memspace);
     H5Dclose(dset);
     H5Sclose(filespace);
@@ -62,7 +66,8 @@ void write_cell_file(MPI_Comm comm, const std::string &path, const std::array<in
   H5Pclose(xfer);
   for (const auto &[name, values] : attributes)
     attribute(file, name.c_str(), values.data(), hsize_t(values.size()));
-  check(H5Fclose(file), "close");
+  check(H5Fclose(file), "close (the disk full?); the previous file of this name is kept",
+        tmp_path);
   // a file under its final name is complete: rename only after every rank has closed it
   MPI_Barrier(comm);
   int rank = 0;
@@ -149,7 +154,9 @@ std::string FieldWriter::write(long step, double time, const IndexBox &owned,
 void FieldWriter::write_index() const {
   const std::string path = dir_ + "/fields.xmf", tmp = path + ".part";
   {
+    errno = 0;
     std::ofstream x(tmp);
+    if (!x) throw std::runtime_error("cannot create " + tmp + ": " + std::strerror(errno));
     x.precision(17);
     // cell data on a 3D CoRectMesh: node counts are cells + 1, ordered z, y, x
     x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
@@ -171,6 +178,15 @@ void FieldWriter::write_index() const {
       x << "</Grid>\n";
     }
     x << "</Grid>\n</Domain>\n</Xdmf>\n";
+    // the index replaces the good one only once it is whole on disk (a full disk fails here,
+    // at the flush or the close, and the previous index stays)
+    errno = 0;
+    x.flush();
+    x.close();
+    if (!x)
+      throw std::runtime_error("writing " + tmp + " failed: " +
+                               (errno ? std::strerror(errno) : "stream error") + "; " + path +
+                               " keeps the previous index");
   }
   std::filesystem::rename(tmp, path);
 }

@@ -46,8 +46,42 @@ def run(args, layout, integrator, work):
     return rows, float(m.group(3)), float(m.group(4)), time.time() - t0
 
 
+def liquid_mismatch(args):
+    """The liquid is stated once, in the case file: an input that states another density ends
+    both programs at the handshake, non-zero, within seconds, naming both values."""
+    case = os.path.abspath(args.case_dir)
+    with tempfile.TemporaryDirectory() as work:
+        text = open(os.path.join(case, "in.single-bubble")).read()
+        text = text.replace("bubble/forces surface_tension", "bubble/forces liquid_density 800 surface_tension")
+        with open(os.path.join(work, "in.mismatch"), "w") as f:
+            f.write(text)
+        cmd = ["mpirun", "--oversubscribe", "-np", "1", args.flow, os.path.join(case, "case.toml"),
+               "--set", "time.steps=2", "--set", 'output.directory="%s"' % os.path.join(work, "out"), ":",
+               "-np", "2", args.lmp, "-m", "1", "-in", os.path.join(work, "in.mismatch"),
+               "-var", "plugin", os.path.abspath(args.plugin), "-var", "steps", "40", "-log", "none"]
+        t0 = time.time()
+        p = subprocess.run(cmd, env=ENV, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                           timeout=120)
+        wall = time.time() - t0
+    print(p.stdout[-1500:])
+    expect = "liquid density: bubbly-flow has 1000 kg/m^3 ([fluid] density); LAMMPS has 800"
+    fails = []
+    if p.returncode == 0:
+        fails.append("the job exited 0")
+    if "bubbly-flow: coupling handshake failed" not in p.stdout or expect not in p.stdout:
+        fails.append("missing the handshake message '%s'" % expect)
+    if wall > 30:
+        fails.append("took %.0f s (more than 30)" % wall)
+    print("liquid_density 800 against the case's 1000: exit %d after %.1f s" % (p.returncode, wall))
+    for f in fails:
+        print("FAIL:", f)
+    return 1 if fails else 0
+
+
 def main():
     ap = argparse.ArgumentParser()
+    ap.add_argument("--liquid-mismatch", action="store_true",
+                    help="check instead that a restated, different liquid density is refused")
     ap.add_argument("--flow", required=True)
     ap.add_argument("--lmp", required=True)
     ap.add_argument("--plugin", required=True)
@@ -55,6 +89,8 @@ def main():
     ap.add_argument("--steps", type=int, default=250)
     ap.add_argument("--layouts", nargs="+", default=["1:1", "8:3"])
     args = ap.parse_args()
+    if args.liquid_mismatch:
+        return liquid_mismatch(args)
     global terminal
     sys.path.insert(0, os.path.abspath(args.case_dir))
     import terminal  # the case's own log reader

@@ -7,6 +7,7 @@
   flow_checks.py --flow BIN --root REPO ranks --ranks 1 2 3 4 5 7 --tolerance 1e-6
   flow_checks.py --flow BIN --root REPO channel --cells 8 16 --tolerance 0.01
   flow_checks.py --flow BIN --root REPO outlet-patch --ranks 1 3 --tolerance 1e-8
+  flow_checks.py --flow BIN --root REPO disk-full --ranks 2
   flow_checks.py --flow BIN --root REPO --set 'solver.scheme="simple"' cavity --dt-factor 10
 
 --set section.key=value (repeatable) applies to every run, after the check's own settings:
@@ -243,6 +244,20 @@ def restart(args, work):
             print("%s: restart on %d rank(s) %s; restart on %d rank(s) deviates %.2e" %
                   (n, args.ranks[0], "bitwise identical" if same else "DIFFERS", args.ranks[1], dev))
             ok = ok and same and dev < 1e-8
+    # a restart that has nothing to run, or a checkpoint whose step is not a step, is an error
+    bad = os.path.join(work, "bad-step.h5")
+    shutil.copy(ck, bad)
+    with h5py.File(bad, "r+") as h:
+        h.attrs["step"] = np.array([12.7])
+    for path, steps, expect in ((ck, 20, "nothing to run"), (bad, 40, "is not a whole number")):
+        cmd = ["mpirun", "--oversubscribe", "-np", "1", args.flow, case, "--restart", path,
+               "--set", 'output.directory="%s"' % os.path.join(work, "refused")] + \
+            sum([["--set", s] for s in common + ["time.steps=%d" % steps] + args.set], [])
+        p = subprocess.run(cmd, env=ENV, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
+        refused = p.returncode != 0 and expect in p.stdout
+        print("restart of %s with time.steps = %d: exit %d, %s" % (os.path.basename(path), steps, p.returncode,
+              "refused: '%s'" % expect if refused else "NOT REFUSED as expected:\n" + p.stdout[-800:]))
+        ok = ok and refused
     print("PASS" if ok else "FAIL")
     return 0 if ok else 1
 
@@ -553,6 +568,38 @@ def outlet_patch(args, work):
     return 0 if ok else 1
 
 
+def disk_full(args, work):
+    """A write that fails (the field index on a full disk, /dev/full standing in for it) ends
+    the run non-zero with a message naming the file and the cause, and the index written before
+    stays whole."""
+    case = os.path.join(args.root, "cases", "cavity", "case.toml")
+    out = os.path.join(work, "disk-full")
+    small = ["grid.cells=[8,8,1]", "domain.hi=[1.0,1.0,0.125]", "time.dt=0.01", "time.steps=4",
+             "output.every=2"]
+    run_flow(args, case, args.ranks[0], small, out)
+    index = os.path.join(out, "fields.xmf")
+    before = open(index, "rb").read()
+    # the next run writes its index to fields.xmf.part first: make that the full device
+    os.symlink("/dev/full", index + ".part")
+    cmd = ["mpirun", "--oversubscribe", "-np", str(args.ranks[0]), args.flow, case,
+           "--set", 'output.directory="%s"' % out] + sum([["--set", s] for s in small], [])
+    p = subprocess.run(cmd, env=ENV, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                       timeout=120)
+    print(p.stdout[-600:])
+    after = open(index, "rb").read()
+    fails = []
+    if p.returncode == 0:
+        fails.append("the run ended 0 on a full disk")
+    if "fields.xmf.part" not in p.stdout or "No space left on device" not in p.stdout:
+        fails.append("the message does not name fields.xmf.part and 'No space left on device'")
+    if after != before or not after.rstrip().endswith(b"</Xdmf>"):
+        fails.append("fields.xmf changed or is not whole (%d bytes, %d before)" % (len(after), len(before)))
+    print("exit %d; fields.xmf %d bytes, unchanged: %s" % (p.returncode, len(after), after == before))
+    for f in fails:
+        print("FAIL:", f)
+    return 1 if fails else 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--flow", required=True)
@@ -598,12 +645,14 @@ def main():
     op.add_argument("--steps", type=int, default=60)
     op.add_argument("--imbalance", type=float, default=1e-10)
     op.add_argument("--tolerance", type=float, default=1e-8)
+    df = sub.add_parser("disk-full")
+    df.add_argument("--ranks", type=int, nargs="+", default=[2])
     args = ap.parse_args()
     args.flow = os.path.abspath(args.flow)
     work = tempfile.mkdtemp(prefix="bubbly-flow-check-")
     try:
         rc = {"cavity": cavity, "taylor-green": taylor_green, "vreman": vreman, "ranks": ranks, "restart": restart, "averages": averages, "porosity": porosity,
-              "channel": channel, "outlet-patch": outlet_patch}[args.what](args, work)
+              "channel": channel, "outlet-patch": outlet_patch, "disk-full": disk_full}[args.what](args, work)
     finally:
         shutil.rmtree(work, ignore_errors=True)
     return rc

@@ -15,6 +15,9 @@ Handshake flow_side() {
   h.substeps = 20;
   h.fields_out = {{"u", 3}, {"eps_l", 1}};
   h.fields_in = {{"bubble_volume", 1}, {"phi", 3}};
+  h.liquid_density = 1000;
+  h.liquid_viscosity = 1.002e-3;
+  h.gravity = {0, 0, -9.81};
   return h;
 }
 Handshake particle_side() {
@@ -23,6 +26,9 @@ Handshake particle_side() {
   h.cells = {0, 0, 0};
   h.dt_flow = 0;
   h.dt_bub = 5e-5;
+  // an input that states nothing of the liquid takes the case's
+  h.liquid_density = h.liquid_viscosity = 0;
+  h.gravity = {0, 0, 0};
   return h;
 }
 }  // namespace
@@ -69,4 +75,26 @@ TEST(Handshake, FieldParsing) {
   EXPECT_EQ(parse_field("eps_l"), (FieldSpec{"eps_l", 1}));
   EXPECT_THROW(parse_field("u:x"), std::invalid_argument);
   EXPECT_THROW(parse_field(":3"), std::invalid_argument);
+}
+
+TEST(Handshake, TheLiquidIsStatedOnceAndAnyRestatementMustMatch) {
+  Handshake p = particle_side();
+  p.liquid_density = 1000;
+  p.liquid_viscosity = 1.002e-3;
+  p.gravity = {0, 0, -9.81};
+  p.gravity_stated = true;
+  EXPECT_EQ(compare_handshakes(flow_side(), p), "");
+  p.liquid_density = 800;
+  p.gravity = {0, 0, -9.8};
+  const std::string m = compare_handshakes(flow_side(), p);
+  EXPECT_NE(m.find("liquid density: bubbly-flow has 1000 kg/m^3 ([fluid] density); LAMMPS has 800"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(m.find("gravity: bubbly-flow has (0, 0, -9.81)"), std::string::npos) << m;
+  EXPECT_NE(m.find("LAMMPS has (0, 0, -9.8)"), std::string::npos) << m;
+  EXPECT_EQ(m.find("viscosity"), std::string::npos) << m;
+  // round trip of the new keys
+  const Handshake g = Handshake::from_text(p.to_text());
+  EXPECT_EQ(g.to_text(), p.to_text());
+  EXPECT_TRUE(g.gravity_stated);
 }

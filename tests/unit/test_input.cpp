@@ -246,3 +246,21 @@ TEST(CaseFile, InflowsNeedAnOutletAndOutletsTakeNoVelocity) {
             std::string::npos)
       << m;
 }
+
+TEST(CaseFile, NonFiniteNumbersAreRejectedNamingTheKey) {
+  // nan and inf are TOML floats; each would fail later as a diverged solver or never
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"domain.hi=[0.15, nan, 0.45]", "hi"},       {"time.dt=inf", "dt"},
+      {"output.average_from=nan", "average_from"}, {"coupling.watchdog=inf", "watchdog"},
+      {"fluid.density=-inf", "density"},           {"fluid.gravity=[0.0, 0.0, nan]", "gravity"}};
+  for (const auto &[set, key] : cases) {
+    const std::string m = error_of("nonfinite.toml", kGood, {set});
+    EXPECT_NE(m.find("not a finite number"), std::string::npos) << set << ": " << m;
+    EXPECT_NE(m.find(key), std::string::npos) << set << ": " << m;
+  }
+}
+
+TEST(CaseFile, CellCountBeyondTwoToTheThirtySaysSo) {
+  const std::string m = error_of("cells.toml", kGood, {"grid.cells=[2147483648, 1, 1]"});
+  EXPECT_NE(m.find("at most 2^30"), std::string::npos) << m;
+}

@@ -1,5 +1,6 @@
 // What each program states at start-up, and the comparison that decides whether they fit.
-// DESIGN.md "Coupler": domain box, grid, dt_flow, N_i, dt_bub, units, fields, versions.
+// DESIGN.md "Coupler": domain box, grid, dt_flow, N_i, dt_bub, units, fields, versions, and the
+// liquid's properties (stated once, in the case file; the bubble forces take or check them).
 #pragma once
 
 #include <array>
@@ -8,7 +9,7 @@
 
 namespace bubbly::coupler {
 
-constexpr int kProtocolVersion = 1;
+constexpr int kProtocolVersion = 2;
 
 // A cell field: a name and a number of scalar components ("u:3", "eps_l:1").
 struct FieldSpec {
@@ -38,6 +39,12 @@ struct Handshake {
   std::vector<FieldSpec> fields_in;   // particles -> flow
   bool selftest = false;
   long first_step = 0;  // flow steps already done when the run starts (a restart: > 0)
+  // the liquid the bubbles move in: the flow side states [fluid] of its case file; the
+  // particles side what its input states too (0 / gravity_stated false: not stated, taken from
+  // the flow), which must then be the same
+  double liquid_density = 0, liquid_viscosity = 0;
+  std::array<double, 3> gravity{0, 0, 0};
+  bool gravity_stated = false;
 
   std::string to_text() const;
   static Handshake from_text(const std::string &text);
