@@ -130,6 +130,12 @@ void FixBubbleCouple::init() {
     error->all(FLERR, fmt::format("Fix bubble/couple requires 'units si' (this input has units {})",
                                   update->unit_style));
   if (domain->dimension != 3) error->all(FLERR, "Fix bubble/couple requires a 3d simulation");
+  // one bubbly-flow per job: a second coupling would wait for a peer that never comes
+  for (int f = 0; f < modify->nfix; ++f)
+    if (modify->fix[f] != this && strcmp(modify->fix[f]->style, "bubble/couple") == 0)
+      error->all(FLERR, fmt::format("Fix bubble/couple {}: fix {} is a bubble/couple too; an input "
+                                    "couples to one bubbly-flow through one fix bubble/couple",
+                                    id, modify->fix[f]->id));
   if (domain->triclinic) error->all(FLERR, "Fix bubble/couple requires an orthogonal box");
   if (domain->xperiodic || domain->yperiodic || domain->zperiodic)
     error->all(FLERR,

@@ -48,7 +48,7 @@ endforeach()
 bubbly_coupled_test(coupling_selftest_tiled_balance_fix_3_4 "mpi;regression" -A 3 -B 4 --style tiled --balance fix)
 
 # failures: each must end the whole job non-zero within 30 s, with its message
-foreach(fault domain dt lammps-error flow-abort lammps-short flow-short lammps-stall)
+foreach(fault domain dt lammps-error flow-abort lammps-short flow-short lammps-stall two-couplings)
   bubbly_coupled_test(coupling_failure_${fault} "mpi;failure" -A 2 -B 3 --fault ${fault} --time-limit 30)
 endforeach()
 

@@ -96,6 +96,7 @@ def write_lammps_input(path, plugin, style, balance, steps, dt_bub, fault, watch
         runs = f"run {half}\nshell sleep 120\nrun {total - half}"
     else:
         runs = f"run {total}"
+    second = f"fix cpl2 all bubble/couple substeps {SUBSTEPS} selftest yes\n" if fault == "two-couplings" else ""
     with open(path, "w") as f:
         f.write(f"""# coupling self-test, written by tests/coupling/selftest.py
 plugin load {plugin}
@@ -113,7 +114,7 @@ fix move all nve
 fix walls all wall/reflect xlo EDGE xhi EDGE ylo EDGE yhi EDGE zlo EDGE zhi EDGE
 {bal_fix}
 fix cpl all bubble/couple substeps {SUBSTEPS} selftest yes watchdog {watchdog}
-thermo_style custom step atoms f_cpl[1] f_cpl[2]
+{second}thermo_style custom step atoms f_cpl[1] f_cpl[2]
 thermo {SUBSTEPS * 4}
 {runs}
 print "selftest: LAMMPS checked $(f_cpl[3]:%.0f) field values exactly; map rebuilt $(f_cpl[2]:%.0f) time(s)"
@@ -132,7 +133,7 @@ def main():
     ap.add_argument("--atoms", type=int, default=400)
     ap.add_argument("--steps", type=int, default=24)
     ap.add_argument("--fault", choices=["none", "domain", "dt", "lammps-error", "flow-abort", "lammps-short",
-                                        "flow-short", "lammps-stall"], default="none")
+                                        "flow-short", "lammps-stall", "two-couplings"], default="none")
     ap.add_argument("--color-flag", choices=["-m", "-mpicolor"], default="-m",
                     help="how LAMMPS is told its colour (the set-up patches LAMMPS to accept -mpicolor)")
     ap.add_argument("--time-limit", type=float, default=30.0, help="seconds the job may take (default 30)")
@@ -150,7 +151,8 @@ def main():
         dt_bub = 2.0e-3
     if args.fault == "flow-abort":
         abort_at = args.steps // 2
-    watchdog = 5.0 if args.fault == "lammps-stall" else 20.0
+    # a LAMMPS error must end the job at once, not when the flow's watchdog (default 300 s) fires
+    watchdog = {"lammps-stall": 5.0, "lammps-error": 300.0, "two-couplings": 300.0}.get(args.fault, 20.0)
     write_atoms(os.path.join(work, "atoms.data"), args.atoms, 2026, box_hi)
     write_case(os.path.join(work, "case.toml"), args.atoms, args.steps, abort_at, SUBSTEPS * DT_BUB, watchdog)
     write_lammps_input(os.path.join(work, "in.selftest"), os.path.abspath(args.plugin), args.style,
@@ -229,6 +231,7 @@ def main():
             "lammps-short": [r"bubbly-flow: error on rank \d+: LAMMPS ended after 12 flow steps, but the case has 24"],
             "flow-short": [r"ERROR: Fix bubble/couple: bubbly-flow has finished after 24 flow steps, but this LAMMPS run"],
             "lammps-stall": [r"bubbly-flow: error on rank \d+: bubbly-flow rank \d+: no answer from LAMMPS for 5 s"],
+            "two-couplings": [r"ERROR: Fix bubble/couple cpl: fix cpl2 is a bubble/couple too"],
         }[args.fault]
         if proc.returncode == 0:
             failures.append("the job exited 0 although it should have failed")
