@@ -30,7 +30,7 @@ namespace cpl = bubbly::coupler;
 
 FixBubbleCouple::FixBubbleCouple(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, narg, arg) {
   // fix ID group bubble/couple substeps N [watchdog s] [selftest yes|no]
-  //     [fields_out "name:c ..."] [fields_in "name:c ..."]
+  //     [fields_out "name:c ..."] [fields_in "name:c ..."] [filter n] [bubbles_out yes|no]
   fields_out_ = {{"u", 3}, {"grad_p", 3}, {"DuDt", 3}, {"vorticity", 3}, {"eps_l", 1}};
   fields_in_ = {{"bubble_volume", 1}, {"phi", 3}};
   auto field_list = [&](const char *keyword, const char *text) {
@@ -70,6 +70,11 @@ FixBubbleCouple::FixBubbleCouple(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
       fields_out_ = field_list("fields_out", arg[iarg + 1]);
     } else if (key == "fields_in") {
       fields_in_ = field_list("fields_in", arg[iarg + 1]);
+    } else if (key == "bubbles_out") {
+      const std::string v = arg[iarg + 1];
+      if (v != "yes" && v != "no")
+        error->all(FLERR, fmt::format("Illegal fix bubble/couple bubbles_out {}: use yes or no", v));
+      bubbles_out_ = v == "yes";
     } else if (key == "filter") {
       filter_width_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(filter_width_ > 0))
@@ -78,7 +83,7 @@ FixBubbleCouple::FixBubbleCouple(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
                                       arg[iarg + 1]));
     } else {
       error->all(FLERR, fmt::format("Illegal fix bubble/couple keyword '{}'; valid keywords: "
-                                    "substeps, watchdog, selftest, fields_out, fields_in, filter",
+                                    "substeps, watchdog, selftest, fields_out, fields_in, filter, bubbles_out",
                                     key));
     }
     iarg += 2;
@@ -203,6 +208,19 @@ void FixBubbleCouple::start() {
   // the liquid is stated once, in the case file: the bubble forces on this coupling take it
   for (FixBubbleForces *forces : forces_)
     forces->adopt_liquid(flow.liquid_density, flow.liquid_viscosity, flow.gravity);
+  // the bubbles' series goes where the flow writes its fields, at the same steps and times
+  dt_flow_ = flow.dt_flow;
+  flow_time_ = flow.start_time;
+  output_every_ = flow.output_every;
+  flow_steps_ = flow.steps;
+  if (bubbles_out_ && !selftest_ && !flow.output_directory.empty() && comm->me == 0) {
+    try {
+      series_ = std::make_unique<bubbly::output::BubbleSeries>(flow.output_directory);
+    } catch (const std::exception &e) {
+      error->one(FLERR, fmt::format("fix bubble/couple: bubbles_out: {}", e.what()));
+    }
+  }
+  bubbles_out_ = bubbles_out_ && !selftest_ && !flow.output_directory.empty();
   grid_.cells = flow.cells;
   grid_.origin = flow.domain_lo;
   for (int d = 0; d < 3; ++d)
@@ -304,6 +322,8 @@ void FixBubbleCouple::setup(int /*vflag*/) {
     start();
     rebuild();
     receive_fields();
+    // the flow writes its fields at step 0 of a fresh run with output every N > 0
+    if (bubbles_out_ && output_every_ > 0 && block_ == 0) write_bubbles();
   } else if (layout_changed()) {
     // e.g. a 'balance' command between two runs moved the sub-domain boundaries
     try {
@@ -346,13 +366,55 @@ void FixBubbleCouple::end_of_step() {
     fail(e);
   }
   ++block_;
+  flow_time_ += dt_flow_;
   receive_fields();
   exchange_timer_.stop();
+  if (bubbles_out_ && ((output_every_ > 0 && block_ % output_every_ == 0) || block_ == flow_steps_))
+    write_bubbles();
   if (flow_stopped_ && update->ntimestep < update->laststep)
     error->all(FLERR,
                fmt::format("Fix bubble/couple: bubbly-flow has finished after {} flow steps, "
                            "but this LAMMPS run goes on to step {}",
                            block_, update->laststep));
+}
+
+void FixBubbleCouple::write_bubbles() {
+  // every rank's bubbles of the group to rank 0, 8 numbers each: id, x, v, d
+  std::vector<double> mine;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    mine.push_back(double(atom->tag[i]));
+    for (int k = 0; k < 3; ++k) mine.push_back(atom->x[i][k]);
+    for (int k = 0; k < 3; ++k) mine.push_back(atom->v[i][k]);
+    mine.push_back(atom->radius ? 2.0 * atom->radius[i] : 0.0);
+  }
+  const int count = int(mine.size());
+  std::vector<int> counts(std::size_t(comm->nprocs)), offsets(std::size_t(comm->nprocs));
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  int total = 0;
+  for (int r = 0; r < comm->nprocs; ++r) {
+    offsets[std::size_t(r)] = total;
+    total += counts[std::size_t(r)];
+  }
+  std::vector<double> all(comm->me == 0 ? std::size_t(total) : 0);
+  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
+              MPI_DOUBLE, 0, world);
+  if (comm->me != 0) return;
+  std::vector<bubbly::output::Bubble> bubbles(std::size_t(total / 8));
+  for (std::size_t b = 0; b < bubbles.size(); ++b) {
+    const double *p = &all[8 * b];
+    bubbles[b].id = std::int64_t(p[0]);
+    for (int k = 0; k < 3; ++k) {
+      bubbles[b].x[k] = p[1 + k];
+      bubbles[b].v[k] = p[4 + k];
+    }
+    bubbles[b].d = p[7];
+  }
+  try {
+    series_->write(long(block_), flow_time_, std::move(bubbles));
+  } catch (const std::exception &e) {
+    error->one(FLERR, fmt::format("fix bubble/couple: writing the bubbles: {}", e.what()));
+  }
 }
 
 void FixBubbleCouple::post_run() {

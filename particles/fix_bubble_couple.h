@@ -18,6 +18,8 @@ FixStyle(bubble/couple,FixBubbleCouple);
 #include <string>
 #include <vector>
 
+#include "output/bubble_series.h"
+
 #include "bubbly/coupler/coupler.h"
 #include "fix.h"
 #include "phase_timer.h"
@@ -53,6 +55,12 @@ class FixBubbleCouple : public Fix {
 
  private:
   std::vector<class FixBubbleForces *> forces_;  // the bubble forces on this coupling
+  // the bubbles beside the flow's fields, at its output steps (rank 0 writes; output/)
+  void write_bubbles();
+  bool bubbles_out_ = true;
+  std::unique_ptr<bubbly::output::BubbleSeries> series_;
+  long output_every_ = 0, flow_steps_ = 0;
+  double flow_time_ = 0, dt_flow_ = 0;  // the flow's clock, added up as it adds it up
   void start();
   bool layout_changed();
   void rebuild();

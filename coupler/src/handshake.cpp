@@ -89,6 +89,10 @@ std::string Handshake::to_text() const {
   s << "liquid_viscosity " << liquid_viscosity << "\n";
   s << "gravity " << gravity[0] << " " << gravity[1] << " " << gravity[2] << "\n";
   s << "gravity_stated " << (gravity_stated ? 1 : 0) << "\n";
+  s << "output_directory " << output_directory << "\n";
+  s << "output_every " << output_every << "\n";
+  s << "steps " << steps << "\n";
+  s << "start_time " << start_time << "\n";
   return s.str();
 }
 
@@ -146,6 +150,14 @@ Handshake Handshake::from_text(const std::string &text) {
       ls >> h.liquid_viscosity;
     else if (key == "gravity")
       ls >> h.gravity[0] >> h.gravity[1] >> h.gravity[2];
+    else if (key == "output_directory")
+      h.output_directory = rest();
+    else if (key == "output_every")
+      ls >> h.output_every;
+    else if (key == "steps")
+      ls >> h.steps;
+    else if (key == "start_time")
+      ls >> h.start_time;
     else if (key == "gravity_stated") {
       int v = 0;
       ls >> v;

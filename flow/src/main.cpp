@@ -9,6 +9,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -352,6 +353,12 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
     h.liquid_density = c.fluid.density;
     h.liquid_viscosity = c.fluid.viscosity;
     h.gravity = c.fluid.gravity;
+    // the bubbles go beside the fields, at the same steps (the LAMMPS side may run elsewhere)
+    if (writer)
+      h.output_directory = std::filesystem::absolute(c.output.directory).lexically_normal().string();
+    h.output_every = c.output.every;
+    h.steps = c.steps;
+    h.start_time = solver ? solver->time() : 0.0;
     link->handshake(h);
     link->rebuild_map(mine);
   }

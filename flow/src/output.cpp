@@ -2,11 +2,11 @@
 
 #include <hdf5.h>
 
-#include <cerrno>
+#include "bubbly/coupler/text_file.h"
+
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <map>
 #include <stdexcept>
 
@@ -152,43 +152,29 @@ std::string FieldWriter::write(long step, double time, const IndexBox &owned,
 }
 
 void FieldWriter::write_index() const {
-  const std::string path = dir_ + "/fields.xmf", tmp = path + ".part";
-  {
-    errno = 0;
-    std::ofstream x(tmp);
-    if (!x) throw std::runtime_error("cannot create " + tmp + ": " + std::strerror(errno));
-    x.precision(17);
-    // cell data on a 3D CoRectMesh: node counts are cells + 1, ordered z, y, x
-    x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
-      << "<Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (const auto &[t, file, datasets] : written_) {
-      x << "<Grid Name=\"" << file << "\" GridType=\"Uniform\">\n<Time Value=\"" << t << "\"/>\n"
-        << "<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << cells_[2] + 1 << " "
-        << cells_[1] + 1 << " " << cells_[0] + 1 << "\"/>\n"
-        << "<Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
-        << "<DataItem Dimensions=\"3\" Format=\"XML\">" << origin_[2] << " " << origin_[1] << " "
-        << origin_[0] << "</DataItem>\n"
-        << "<DataItem Dimensions=\"3\" Format=\"XML\">" << spacing_[2] << " " << spacing_[1] << " "
-        << spacing_[0] << "</DataItem>\n</Geometry>\n";
-      for (const auto &n : datasets)
-        x << "<Attribute Name=\"" << n << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
-          << "<DataItem Dimensions=\"" << cells_[2] << " " << cells_[1] << " " << cells_[0]
-          << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ":/" << n
-          << "</DataItem>\n</Attribute>\n";
-      x << "</Grid>\n";
-    }
-    x << "</Grid>\n</Domain>\n</Xdmf>\n";
-    // the index replaces the good one only once it is whole on disk (a full disk fails here,
-    // at the flush or the close, and the previous index stays)
-    errno = 0;
-    x.flush();
-    x.close();
-    if (!x)
-      throw std::runtime_error("writing " + tmp + " failed: " +
-                               (errno ? std::strerror(errno) : "stream error") + "; " + path +
-                               " keeps the previous index");
+  std::ostringstream x;
+  x.precision(17);
+  // cell data on a 3D CoRectMesh: node counts are cells + 1, ordered z, y, x
+  x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
+    << "<Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const auto &[t, file, datasets] : written_) {
+    x << "<Grid Name=\"" << file << "\" GridType=\"Uniform\">\n<Time Value=\"" << t << "\"/>\n"
+      << "<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << cells_[2] + 1 << " "
+      << cells_[1] + 1 << " " << cells_[0] + 1 << "\"/>\n"
+      << "<Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
+      << "<DataItem Dimensions=\"3\" Format=\"XML\">" << origin_[2] << " " << origin_[1] << " "
+      << origin_[0] << "</DataItem>\n"
+      << "<DataItem Dimensions=\"3\" Format=\"XML\">" << spacing_[2] << " " << spacing_[1] << " "
+      << spacing_[0] << "</DataItem>\n</Geometry>\n";
+    for (const auto &n : datasets)
+      x << "<Attribute Name=\"" << n << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+        << "<DataItem Dimensions=\"" << cells_[2] << " " << cells_[1] << " " << cells_[0]
+        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ":/" << n
+        << "</DataItem>\n</Attribute>\n";
+    x << "</Grid>\n";
   }
-  std::filesystem::rename(tmp, path);
+  x << "</Grid>\n</Domain>\n</Xdmf>\n";
+  coupler::write_text_file(dir_ + "/fields.xmf", x.str());
 }
 
 }  // namespace bubbly::flow

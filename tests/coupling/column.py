@@ -12,7 +12,8 @@ run is deterministic on one layout (counter-based random numbers), so the stored
 come back to round-off; the tolerances (stated per value below) leave room for other compilers
 and libraries, whose round-off the plume amplifies. Also checks that the liquid impulse equals
 minus the interphase impulse on the bubbles and the gas volume on the grid equals the bubbles'
-to round-off.
+to round-off, and that the bubbles' HDF5/XDMF series (bubbles.xmf) sits beside the fields' at the
+same step and time with the bubbles the flow received.
 """
 import argparse
 import os
@@ -59,6 +60,16 @@ def main():
         with h5py.File(os.path.join(work, "out", "fields_%06d.h5" % args.steps), "r") as h:
             w = np.array(h["w"])  # (z, y, x)
         lammps = open(os.path.join(work, "log.lammps")).read()
+        # the bubbles' series beside the fields (ParaView opens both): same steps, same times
+        series = {}
+        for kind in ("fields", "bubbles"):
+            index = open(os.path.join(work, "out", kind + ".xmf")).read()
+            series[kind] = re.findall(r'<Grid Name="%s_(\d+)\.h5" GridType="Uniform">\n<Time Value="([^"]+)"' % kind,
+                                      index)
+        with h5py.File(os.path.join(work, "out", "bubbles_%06d.h5" % args.steps), "r") as b, \
+                h5py.File(os.path.join(work, "out", "fields_%06d.h5" % args.steps), "r") as f:
+            bubbles = {"time_same": float(b.attrs["time"][0]) == float(f.attrs["time"][0]),
+                       "ids": np.array(b["id"]), "x": np.array(b["position"]), "d": np.array(b["diameter"])}
     volume = 0.15 * 0.15 * 0.45
     gas = [(float(t), float(v) / volume) for t, v in re.findall(r"step \d+/\d+\s+t = (\S+) s .* gas (\S+) m\^3", out)]
     t_end = gas[-1][0]
@@ -85,6 +96,18 @@ def main():
     gas_balance = abs(row["f_couple[5]"] - row["f_couple[6]"]) / row["f_couple[5]"]
     good = balance < 1e-12 and gas_balance < 1e-12
     ok = ok and good
+    # the series: the last output of both at the same step and time; the bubbles' own volume
+    # is the gas the flow received for that step (f_couple[5]); ids unique and sorted
+    ids, x = bubbles["ids"], bubbles["x"]
+    series_gas = float(np.sum(np.pi / 6 * bubbles["d"] ** 3))
+    series_ok = (bubbles["time_same"] and series["bubbles"][-1] == series["fields"][-1]
+                 and bool(np.all(np.diff(ids) > 0)) and abs(series_gas / row["f_couple[5]"] - 1) < 1e-12
+                 and bool(np.all((x >= 0) & (x <= [0.15, 0.15, 0.45]))))
+    ok = ok and series_ok
+    print("bubbles.xmf: %d bubbles at step %s, t = %s s as fields.xmf's last (%s); their volume %.12e m^3 against "
+          "the gas deposited %.12e m^3 %s" % (len(ids), series["bubbles"][-1][0], series["bubbles"][-1][1],
+                                               series["fields"][-1], series_gas, row["f_couple[5]"],
+                                               "ok" if series_ok else "FAIL"))
     print("run of %d flow steps (%.2f s): liquid impulse z %.12e N s, on the bubbles %.12e N s (relative sum "
           "%.1e); gas volume grid/bubbles off by %.1e %s"
           % (args.steps, t_end, liquid_z, bubble_z, balance, gas_balance, "ok" if good else "FAIL"))

@@ -45,6 +45,13 @@ struct Handshake {
   double liquid_density = 0, liquid_viscosity = 0;
   std::array<double, 3> gravity{0, 0, 0};
   bool gravity_stated = false;
+  // flow side only: its output (the bubbles are written beside the fields, at the same steps):
+  // the directory ("" : none), every how many flow steps (0: only the last), the last step
+  std::string output_directory;
+  long output_every = 0, steps = 0;
+  // the flow's time after first_step (its clock adds dt_flow each step: the bubbles' files
+  // carry the same doubles as the fields')
+  double start_time = 0;
 
   std::string to_text() const;
   static Handshake from_text(const std::string &text);
