@@ -212,10 +212,10 @@ void FixBubbleForces::liquid_at(const double x[3], Liquid &l) const {
 }
 
 void FixBubbleForces::acceleration(const double x[3], const double v[3], double d, double m,
-                                   double a[3], double pressure_force[3], double *u_up) const {
+                                   double a[3], double pressure_force[3], double *u_dot_g) const {
   Liquid l;
   liquid_at(x, l);
-  if (u_up) *u_up = -cl::detail::dot(l.u, gravity_) / std::sqrt(cl::detail::dot(gravity_, gravity_));
+  if (u_dot_g) *u_dot_g = cl::detail::dot(l.u, gravity_);
   const double V = cl::sphere_volume(d);
   const double rho_g = m / V;
   const double g = std::sqrt(cl::detail::dot(gravity_, gravity_));
@@ -280,27 +280,24 @@ void FixBubbleForces::initial_integrate(int) {
   for (int i = 0; i < atom->nlocal; ++i)
     if (mask[i] & groupbit) order_.emplace_back(atom->tag[i], i);
   std::sort(order_.begin(), order_.end());
-  const double g = std::sqrt(cl::detail::dot(gravity_, gravity_));
   for (double &sum : rise_sums_) sum = 0;
   for (const auto &entry : order_) {
     const int i = entry.second;
     const double d = 2.0 * radius[i], m = rmass[i];
     const double x0[3] = {x[i][0], x[i][1], x[i][2]}, v0[3] = {v[i][0], v[i][1], v[i][2]};
-    double x1[3], v1[3], fp[3], u_up = 0;
-    if (g > 0) {
-      rise_sums_[0] += 1;
-      rise_sums_[1] -= cl::detail::dot(v0, gravity_) / g;
-    }
+    double x1[3], v1[3], fp[3], u_dot_g = 0;
+    rise_sums_[0] += 1;
+    rise_sums_[1] += cl::detail::dot(v0, gravity_);
     if (!rk4_) {
       double a[3];
-      acceleration(x0, v0, d, m, a, fp, g > 0 ? &u_up : nullptr);
+      acceleration(x0, v0, d, m, a, fp, &u_dot_g);
       for (int k = 0; k < 3; ++k) {
         v1[k] = v0[k] + dt * a[k];
         x1[k] = x0[k] + dt * v1[k];
       }
     } else {
       double a1[3], a2[3], a3[3], a4[3], p1[3], p2[3], p3[3], p4[3], xs[3], vs[3];
-      acceleration(x0, v0, d, m, a1, p1, g > 0 ? &u_up : nullptr);
+      acceleration(x0, v0, d, m, a1, p1, &u_dot_g);
       for (int k = 0; k < 3; ++k) {
         xs[k] = x0[k] + 0.5 * dt * v0[k];
         vs[k] = v0[k] + 0.5 * dt * a1[k];
@@ -325,7 +322,7 @@ void FixBubbleForces::initial_integrate(int) {
         fp[k] = (p1[k] + 2.0 * p2[k] + 2.0 * p3[k] + p4[k]) / 6.0;
       }
     }
-    if (g > 0) rise_sums_[2] += u_up;
+    rise_sums_[2] += u_dot_g;
     double reaction[3];
     for (int k = 0; k < 3; ++k) {
       const double f_int = m * (v1[k] - v0[k]) / dt - m * gravity_[k] - fp[k];
@@ -351,8 +348,10 @@ double FixBubbleForces::compute_vector(int n) {
   if (n >= 3) {
     double all[3];
     MPI_Allreduce(rise_sums_, all, 3, MPI_DOUBLE, MPI_SUM, world);
-    if (all[0] == 0) return 0.0;
-    const double rise = all[1] / all[0], liquid = all[2] / all[0];
+    // the sums hold projections on g: along -gravity is minus them over |g|
+    const double g = std::sqrt(cl::detail::dot(gravity_, gravity_));
+    if (all[0] == 0 || g == 0) return 0.0;
+    const double rise = -all[1] / (g * all[0]), liquid = -all[2] / (g * all[0]);
     return n == 3 ? rise : n == 4 ? liquid : rise - liquid;
   }
   double all = 0;

@@ -51,9 +51,9 @@ class FixBubbleForces : public Fix {
   };
   void liquid_at(const double x[3], Liquid &l) const;
   // dv/dt of one bubble (virtual mass moved to the left-hand side), and the pressure force
-  // (u_up, if given: the liquid's velocity at the bubble along -gravity)
+  // (u_dot_g, if given: the liquid's velocity at the bubble dotted with gravity)
   void acceleration(const double x[3], const double v[3], double d, double m, double a[3],
-                    double pressure_force[3], double *u_up = nullptr) const;
+                    double pressure_force[3], double *u_dot_g = nullptr) const;
 
   double rho_l_ = 0, mu_l_ = 0, sigma_ = 0, gravity_[3] = {0, 0, 0};
   bool stated_rho_ = false, stated_mu_ = false, stated_gravity_ = false;  // in this input
@@ -70,7 +70,7 @@ class FixBubbleForces : public Fix {
   bubbly::PhaseTimer timer_;
   double impulse_[3] = {0, 0, 0};  // interphase impulse on the bubbles so far, N s (this rank)
   // this rank's sums over the group at the start of the last step: bubbles, their velocity and
-  // the liquid's at them along -gravity (the split rise = liquid + slip of f_ID[4..6])
+  // the liquid's at them dotted with gravity (the split rise = liquid + slip of f_ID[4..6])
   double rise_sums_[3] = {0, 0, 0};
 };
 
