@@ -5,8 +5,11 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <string>
+#include <system_error>
 
+#include "bubbly/coupler/checkpoint.h"
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -16,6 +19,7 @@
 #include "lammps.h"
 #include "modify.h"
 #include "neighbor.h"
+#include "output.h"
 #include "update.h"
 #include "utils.h"
 #include "version.h"
@@ -109,6 +113,10 @@ FixBubbleCouple::FixBubbleCouple(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
                  "'bubble_volume:1' and 'phi:3'; list both");
   }
   nevery = substeps_;
+  // re-neighbour on the checkpoint steps, as LAMMPS does on its restart steps: atoms are then
+  // inside their sub-domains and a continued run re-neighbours where the straight one did
+  force_reneighbor = 1;
+  next_reneighbor = -1;
   vector_flag = 1;
   size_vector = 12;
   global_freq = 1;
@@ -221,6 +229,8 @@ void FixBubbleCouple::start() {
     }
   }
   bubbles_out_ = bubbles_out_ && !selftest_ && !flow.output_directory.empty();
+  if (flow.checkpoint_every > 0 && !selftest_)
+    start_checkpoints(flow.checkpoint_every, flow.output_directory);
   grid_.cells = flow.cells;
   grid_.origin = flow.domain_lo;
   for (int d = 0; d < 3; ++d)
@@ -242,6 +252,55 @@ void FixBubbleCouple::start() {
                          flow.program, flow.ranks, grid_.cells[0], grid_.cells[1], grid_.cells[2],
                          halo_, flow.dt_flow, substeps_, update->dt, filter_width_,
                          selftest_ ? ", self-test" : ""));
+}
+
+void FixBubbleCouple::start_checkpoints(long every, const std::string &directory) {
+  namespace ckpt = bubbly::coupler::checkpoint;
+  if (directory.empty())
+    error->all(FLERR, "fix bubble/couple: the case writes checkpoints but names no output "
+                      "directory for them");
+  // one statement of the checkpoint steps: the case's output.checkpoint_every
+  if (output->restart_flag)
+    error->all(FLERR, fmt::format("fix bubble/couple: the case writes coupled checkpoints every {} "
+                                  "flow steps (output.checkpoint_every) and LAMMPS's half with "
+                                  "them; remove this input's 'restart' command",
+                                  every));
+  const bigint lammps_every = bigint(every) * substeps_;
+  if (lammps_every > MAXSMALLINT)
+    error->all(FLERR, fmt::format("fix bubble/couple: output.checkpoint_every {} x substeps {} "
+                                  "is more LAMMPS steps than a restart interval can hold",
+                                  every, substeps_));
+  checkpoint_every_ = every;
+  checkpoint_dir_ = directory;
+  const std::string n = std::to_string(lammps_every);
+  const std::string pattern = ckpt::lammps_partial_pattern(directory);
+  char *args[2] = {const_cast<char *>(n.c_str()), const_cast<char *>(pattern.c_str())};
+  output->create_restart(2, args);
+  // the steps after this run's first are written anew (and a crash's partial files go)
+  if (comm->me == 0) ckpt::remove_after(directory, ckpt::Half::lammps, long(block_));
+  next_reneighbor = (update->ntimestep / lammps_every + 1) * lammps_every;
+}
+
+void FixBubbleCouple::finish_checkpoint() {
+  // LAMMPS writes a restart file after the end_of_step of its timestep: complete by the next
+  // end_of_step, or at the end of the run
+  if (pending_restart_ < 0 || output->last_restart != pending_restart_) return;
+  namespace ckpt = bubbly::coupler::checkpoint;
+  if (comm->me == 0) {
+    const long step = long(pending_restart_ / substeps_);
+    std::error_code ec;
+    std::filesystem::rename(ckpt::lammps_partial(checkpoint_dir_, pending_restart_),
+                            ckpt::file(checkpoint_dir_, ckpt::Half::lammps, step), ec);
+    if (ec)
+      error->one(FLERR, fmt::format("fix bubble/couple: cannot rename the restart file of flow "
+                                    "step {} to {}: {}",
+                                    step, ckpt::file(checkpoint_dir_, ckpt::Half::lammps, step),
+                                    ec.message()));
+    ckpt::prune(checkpoint_dir_, ckpt::Half::lammps, true);
+    utils::logmesg(lmp, fmt::format("fix bubble/couple: checkpoint {} at flow step {}\n",
+                                    ckpt::file(checkpoint_dir_, ckpt::Half::lammps, step), step));
+  }
+  pending_restart_ = -1;
 }
 
 bool FixBubbleCouple::layout_changed() {
@@ -343,6 +402,7 @@ void FixBubbleCouple::setup(int /*vflag*/) {
 }
 
 void FixBubbleCouple::end_of_step() {
+  finish_checkpoint();
   if (layout_changed()) {  // fix balance moved the boundaries during this flow step
     try {
       coupler_->notify_rebuild(block_);
@@ -371,6 +431,10 @@ void FixBubbleCouple::end_of_step() {
   exchange_timer_.stop();
   if (bubbles_out_ && ((output_every_ > 0 && block_ % output_every_ == 0) || block_ == flow_steps_))
     write_bubbles();
+  if (checkpoint_every_ > 0 && block_ % checkpoint_every_ == 0) {
+    pending_restart_ = update->ntimestep;  // LAMMPS's restart output writes it after this
+    next_reneighbor = update->ntimestep + bigint(checkpoint_every_) * substeps_;
+  }
   if (flow_stopped_ && update->ntimestep < update->laststep)
     error->all(FLERR,
                fmt::format("Fix bubble/couple: bubbly-flow has finished after {} flow steps, "
@@ -418,6 +482,7 @@ void FixBubbleCouple::write_bubbles() {
 }
 
 void FixBubbleCouple::post_run() {
+  finish_checkpoint();
   deposit_timer_.report(lmp, world, "bubble/couple deposits (filter)");
   exchange_timer_.report(lmp, world, "bubble/couple exchange (sending, then waiting for the flow)");
 }

@@ -62,6 +62,13 @@ class FixBubbleCouple : public Fix {
   long output_every_ = 0, flow_steps_ = 0;
   double flow_time_ = 0, dt_flow_ = 0;  // the flow's clock, added up as it adds it up
   void start();
+  // the LAMMPS half of the coupled checkpoint pair (coupler/checkpoint.h): LAMMPS's restart
+  // output writes it at the flow's checkpoint steps, complete files get their final name
+  void start_checkpoints(long every, const std::string &directory);
+  void finish_checkpoint();
+  long checkpoint_every_ = 0;    // flow steps (0: none)
+  std::string checkpoint_dir_;
+  bigint pending_restart_ = -1;  // timestep of a restart file written, not yet renamed
   bool layout_changed();
   void rebuild();
   bubbly::coupler::IndexBox my_cell_box() const;

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 add_executable(bubbly_unit_tests
   unit/test_decomposition.cpp unit/test_overlap.cpp unit/test_fixed_sum.cpp
   unit/test_handshake.cpp unit/test_input.cpp unit/test_stencils.cpp unit/test_kinetics.cpp
-  unit/test_closures.cpp unit/test_filter.cpp)
+  unit/test_closures.cpp unit/test_filter.cpp unit/test_checkpoint.cpp)
 target_include_directories(bubbly_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/particles)
 target_link_libraries(bubbly_unit_tests PRIVATE bubbly_coupler bubbly_flow_input GTest::gtest_main bubbly_warnings)
 target_compile_definitions(bubbly_unit_tests PRIVATE BUBBLY_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
@@ -273,6 +273,13 @@ add_test(NAME coupling_checkpoint_bitwise
                  --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/bubble-column-t1
                  --steps 50)
 set_tests_properties(coupling_checkpoint_bitwise PROPERTIES LABELS "mpi;regression" TIMEOUT 1800)
+# the pair survives SIGKILL of every process at random moments; the continuations end bitwise
+add_test(NAME coupling_checkpoint_crash
+         COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/checkpoint_crash.py
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                 --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/bubble-column-t1
+                 --steps 60 --kills 5)
+set_tests_properties(coupling_checkpoint_crash PROPERTIES LABELS "mpi;failure" TIMEOUT 600)
 
 # the sparger in coupled runs (1:1): the gas inserted equals Q t / V_b within 0.5%, the owed count
 # stays within one per nozzle, the last batch overlaps no bubble; T1 (10 mm, 2 s) and a patch of

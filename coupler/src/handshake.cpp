@@ -93,6 +93,7 @@ std::string Handshake::to_text() const {
   s << "output_every " << output_every << "\n";
   s << "steps " << steps << "\n";
   s << "start_time " << start_time << "\n";
+  s << "checkpoint_every " << checkpoint_every << "\n";
   return s.str();
 }
 
@@ -158,6 +159,8 @@ Handshake Handshake::from_text(const std::string &text) {
       ls >> h.steps;
     else if (key == "start_time")
       ls >> h.start_time;
+    else if (key == "checkpoint_every")
+      ls >> h.checkpoint_every;
     else if (key == "gravity_stated") {
       int v = 0;
       ls >> v;

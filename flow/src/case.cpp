@@ -383,7 +383,7 @@ Case read_case(const std::string &path, const std::vector<std::string> &override
                               "steps between field outputs (0: the last step only)");
   c.output.checkpoint_every =
       in.integer("output", "checkpoint_every", 0, Bounds::at_least(0),
-                 "steps between checkpoints <directory>/checkpoint.h5 (0: none)");
+                 "steps between checkpoints <directory>/checkpoint_<step>.h5 (0: none)");
   c.output.average_from = in.real(
       "output", "average_from", -1.0, Bounds::any(),
       "time, s, from which mean_* fields and Reynolds stresses are accumulated (< 0: never)");

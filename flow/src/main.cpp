@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "averages.h"
+#include "bubbly/coupler/checkpoint.h"
 #include "bubbly/coupler/coupler.h"
 #include "bubbly/coupler/decomposition.h"
 #include "case.h"
@@ -179,7 +180,9 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
   app.add_flag("--check", check_only, "validate the case file (and the rank layout) and exit");
   app.add_option("--set", overrides, "override a key: section.key=value (repeatable)");
   std::string restart_path;
-  app.add_option("--restart", restart_path, "continue from this checkpoint (checkpoint.h5)");
+  app.add_option("--restart", restart_path,
+                 "continue from this checkpoint (checkpoint_N.h5), or 'latest': the newest "
+                 "complete one in output.directory (coupled: with LAMMPS's checkpoint_N.lammps)");
   app.set_version_flag("--version", std::string("bubbly-flow ") + BUBBLY_VERSION);
   try {
     app.parse(argc, argv);
@@ -254,8 +257,12 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
   double liquid_impulse[3] = {0, 0, 0};  // sum of the bubbles' force deposits x dt, N s
   long first_step = 0;
   flow::TimeAverages averages(std::size_t(mine.cells()));
-  const std::string checkpoint_path = c.output.directory + "/checkpoint.h5";
+  // the coupled checkpoint pair (coupler/checkpoint.h): checkpoint_N.h5 here, LAMMPS's half
+  // beside it; the previous pair stays until a newer one is complete
+  namespace ckpt = coupler::checkpoint;
+  const bool paired = coupled && !c.selftest.enabled;
   auto write_checkpoint = [&](long step_done) {
+    const std::string checkpoint_path = ckpt::file(c.output.directory, ckpt::Half::flow, step_done);
     std::vector<flow::NamedCellData> data;
     for (auto &[name, field] : solver->state()) {
       flow::NamedCellData d{name, {}};
@@ -278,8 +285,22 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
          {"solver_steps", {double(solver->steps())}},
          {"average_samples", {double(averages.samples())}},
          {"liquid_impulse", {liquid_impulse[0], liquid_impulse[1], liquid_impulse[2]}}});
-    if (rank == 0) std::printf("checkpoint %s at step %ld\n", checkpoint_path.c_str(), step_done);
+    if (rank == 0) {
+      ckpt::prune(c.output.directory, ckpt::Half::flow, paired);
+      std::printf("checkpoint %s at step %ld\n", checkpoint_path.c_str(), step_done);
+    }
   };
+  if (restart_path == "latest") {
+    const long n = ckpt::newest(c.output.directory, paired);
+    if (n < 0)
+      throw flow::InputError(
+          "--restart latest: no complete checkpoint in " + c.output.directory + " (" +
+          (paired ? "a coupled run needs checkpoint_N.h5 and LAMMPS's checkpoint_N.lammps at the "
+                    "same step N"
+                  : "looked for checkpoint_N.h5") +
+          "; set output.checkpoint_every for the run that writes them)");
+    restart_path = ckpt::file(c.output.directory, ckpt::Half::flow, n);
+  }
   if (!restart_path.empty()) {
     if (!solver)
       throw flow::InputError("--restart needs [solver] scheme = \"projection\" or \"simple\"");
@@ -359,9 +380,14 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
     h.output_every = c.output.every;
     h.steps = c.steps;
     h.start_time = solver ? solver->time() : 0.0;
+    h.checkpoint_every = solver && paired ? c.output.checkpoint_every : 0;
     link->handshake(h);
     link->rebuild_map(mine);
   }
+  // this run writes the checkpoints after its first step anew (a restart's newer ones, an
+  // earlier run's in the same directory): without them no stale pair can look newest
+  if (solver && c.output.checkpoint_every > 0 && rank == 0)
+    ckpt::remove_after(c.output.directory, ckpt::Half::flow, first_step);
   long last_written = -1;
   auto write_fields = [&](long step_done) {
     if (!writer || step_done == last_written) return;

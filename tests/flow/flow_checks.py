@@ -32,6 +32,14 @@ ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIR
            OMPI_MCA_mpi_yield_when_idle="1", OMPI_MCA_rmaps_base_oversubscribe="1")
 
 
+
+def newest_checkpoint(out):
+    """the newest checkpoint_<step>.h5 in an output directory"""
+    steps = [int(m.group(1)) for m in (re.fullmatch(r"checkpoint_(\d+)\.h5", f) for f in os.listdir(out)) if m]
+    if not steps:
+        sys.exit("no checkpoint_<step>.h5 in " + out)
+    return os.path.join(out, "checkpoint_%d.h5" % max(steps))
+
 def run_flow(args, case, ranks, sets, outdir):
     cmd = ["mpirun", "--oversubscribe", "-np", str(ranks), args.flow, case,
            "--set", 'output.directory="%s"' % outdir] + sum([["--set", s] for s in sets + args.set], [])
@@ -151,7 +159,7 @@ def vreman(args, work):
                                              "domain.hi=[%r,%r,%r]" % (L, L, L / n),
                                              'solver.les="%s"' % les, "solver.vreman_cs=%r" % cs,
                                              "output.checkpoint_every=%d" % steps], out)
-        with h5py.File(os.path.join(out, "checkpoint.h5"), "r") as f:
+        with h5py.File(newest_checkpoint(out), "r") as f:
             u, v = f["u_face"][:], f["v_face"][:]
         h = L / n
         # the staggered kinetic energy per unit depth (each face counted once: periodic)
@@ -224,7 +232,7 @@ def restart(args, work):
     a, b, c = (os.path.join(work, x) for x in ("straight", "stopped", "other"))
     run_flow(args, case, args.ranks[0], common + ["time.steps=40"], a)
     run_flow(args, case, args.ranks[0], common + ["time.steps=20", "output.checkpoint_every=20"], b)
-    ck = os.path.join(b, "checkpoint.h5")
+    ck = newest_checkpoint(b)
     for out, ranks in ((b, args.ranks[0]), (c, args.ranks[1])):
         cmd_sets = common + ["time.steps=40"]
         cmd = ["mpirun", "--oversubscribe", "-np", str(ranks), args.flow, case, "--restart", ck,
@@ -335,7 +343,7 @@ progress_every = 100
 """)
     out = os.path.join(work, "step")
     run_flow(args, step, args.ranks[0], [], out)
-    with h5py.File(os.path.join(out, "checkpoint.h5"), "r") as f:
+    with h5py.File(newest_checkpoint(out), "r") as f:
         u, e = f["u_face"][0], f["eps_l"][0]
     flux = 0.5 * (e + np.roll(e, 1, axis=1)) * u  # eps at x-faces (periodic) times u
     spread = (flux.max() - flux.min()) / np.abs(flux).mean()
@@ -552,7 +560,7 @@ def outlet_patch(args, work):
     stopped = os.path.join(work, "stopped")
     run_flow(args, case, r, ["time.steps=%d" % half, "output.checkpoint_every=%d" % half], stopped)
     cmd = ["mpirun", "--oversubscribe", "-np", str(r), args.flow, case, "--restart",
-           os.path.join(stopped, "checkpoint.h5"), "--set", 'output.directory="%s"' % stopped] + \
+           newest_checkpoint(stopped), "--set", 'output.directory="%s"' % stopped] + \
         sum([["--set", s] for s in args.set], [])
     p = subprocess.run(cmd, env=ENV, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
     if p.returncode != 0:

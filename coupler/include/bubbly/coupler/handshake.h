@@ -9,7 +9,7 @@
 
 namespace bubbly::coupler {
 
-constexpr int kProtocolVersion = 2;
+constexpr int kProtocolVersion = 3;
 
 // A cell field: a name and a number of scalar components ("u:3", "eps_l:1").
 struct FieldSpec {
@@ -52,6 +52,9 @@ struct Handshake {
   // the flow's time after first_step (its clock adds dt_flow each step: the bubbles' files
   // carry the same doubles as the fields')
   double start_time = 0;
+  // flow side only: every how many flow steps the coupled checkpoint pair is written (0: none);
+  // the particles side writes its half at the same steps (checkpoint.h)
+  long checkpoint_every = 0;
 
   std::string to_text() const;
   static Handshake from_text(const std::string &text);
