@@ -20,7 +20,7 @@ endif()
 function(bubbly_coupled_test name labels)
   add_test(NAME ${name}
            COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/selftest.py
-                   --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                   --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
                    --plugin $<TARGET_FILE:bubblyplugin> ${ARGN})
   set_tests_properties(${name} PROPERTIES LABELS "${labels}" TIMEOUT 120)
 endfunction()
@@ -89,7 +89,7 @@ file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/in.alone.lmp INPUT ${CMAKE_CURR
 add_test(NAME lammps_couple_fix_without_flow
          COMMAND ${CMAKE_COMMAND} "-DREGEX=Fix bubble/couple needs LAMMPS started beside bubbly-flow"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake
-                 -- ${LAMMPS_EXECUTABLE} -in ${CMAKE_CURRENT_BINARY_DIR}/in.alone.lmp -log none)
+                 -- ${BUBBLY_TEST_LAMMPS} -in ${CMAKE_CURRENT_BINARY_DIR}/in.alone.lmp -log none)
 set_tests_properties(lammps_couple_fix_without_flow PROPERTIES LABELS "unit;failure" TIMEOUT 30)
 
 # --- the liquid alone: validation against reference solutions -------------------------------
@@ -197,7 +197,7 @@ set_tests_properties(flow_manufactured_variable_porosity_3_ranks PROPERTIES LABE
 function(bubbly_dsmc_check name)
   add_test(NAME ${name}
            COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dsmc/kinetic_box.py
-                   --lmp ${LAMMPS_EXECUTABLE} --plugin $<TARGET_FILE:bubblyplugin>
+                   --lmp ${BUBBLY_TEST_LAMMPS} --plugin $<TARGET_FILE:bubblyplugin>
                    --case ${PROJECT_SOURCE_DIR}/cases/kinetic-box/in.kinetic-box ${ARGN})
   set_tests_properties(${name} PROPERTIES LABELS "regression" TIMEOUT 600)
 endfunction()
@@ -244,7 +244,7 @@ set_tests_properties(dsmc_enskog_3_ranks dsmc_local_step_2_ranks dsmc_haff_cooli
 # Euler against RK4, impulse and gas-volume balances
 add_test(NAME coupling_single_bubble
          COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/single_bubble.py
-                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
                  --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/single-bubble
                  --steps 250 --layouts 1:1 8:3)
 set_tests_properties(coupling_single_bubble PROPERTIES LABELS "mpi;regression" TIMEOUT 1800)
@@ -252,7 +252,7 @@ set_tests_properties(coupling_single_bubble PROPERTIES LABELS "mpi;regression" T
 # both programs at the handshake, naming both values
 add_test(NAME coupling_failure_liquid_mismatch
          COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/single_bubble.py --liquid-mismatch
-                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
                  --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/single-bubble)
 set_tests_properties(coupling_failure_liquid_mismatch PROPERTIES LABELS "mpi;failure" TIMEOUT 120)
 
@@ -261,7 +261,7 @@ set_tests_properties(coupling_failure_liquid_mismatch PROPERTIES LABELS "mpi;fai
 # against stored values
 add_test(NAME coupling_column_t1_short
          COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/column.py
-                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
                  --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/bubble-column-t1
                  --steps 500)
 set_tests_properties(coupling_column_t1_short PROPERTIES LABELS "mpi;regression" TIMEOUT 1800)
@@ -269,14 +269,14 @@ set_tests_properties(coupling_column_t1_short PROPERTIES LABELS "mpi;regression"
 # the coupled checkpoint: flow checkpoint + LAMMPS restart, continued bitwise
 add_test(NAME coupling_checkpoint_bitwise
          COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/checkpoint.py
-                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
                  --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/bubble-column-t1
                  --steps 50)
 set_tests_properties(coupling_checkpoint_bitwise PROPERTIES LABELS "mpi;regression" TIMEOUT 1800)
 # the pair survives SIGKILL of every process at random moments; the continuations end bitwise
 add_test(NAME coupling_checkpoint_crash
          COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/checkpoint_crash.py
-                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
                  --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/bubble-column-t1
                  --steps 60 --kills 5)
 set_tests_properties(coupling_checkpoint_crash PROPERTIES LABELS "mpi;failure" TIMEOUT 600)
@@ -287,7 +287,7 @@ set_tests_properties(coupling_checkpoint_crash PROPERTIES LABELS "mpi;failure" T
 function(bubbly_coupled_sparger_check name case_dir toml lammps_in steps)
   add_test(NAME ${name}
            COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/sparger.py
-                   --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                   --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
                    --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/${case_dir}
                    --toml ${toml} --in ${lammps_in} --steps ${steps} --tolerance 0.005)
   set_tests_properties(${name} PROPERTIES LABELS "mpi;regression" TIMEOUT 600)
@@ -299,7 +299,7 @@ bubbly_coupled_sparger_check(coupling_sparger_t2_rate sparger-t2 case.toml in.sp
 function(bubbly_sparger_check name)
   add_test(NAME ${name}
            COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dsmc/sparger.py
-                   --lmp ${LAMMPS_EXECUTABLE} --plugin $<TARGET_FILE:bubblyplugin>
+                   --lmp ${BUBBLY_TEST_LAMMPS} --plugin $<TARGET_FILE:bubblyplugin>
                    --case ${PROJECT_SOURCE_DIR}/cases/sparger/in.sparger --layouts 1 3 ${ARGN})
   set_tests_properties(${name} PROPERTIES LABELS "mpi;regression" TIMEOUT 600)
 endfunction()
@@ -320,7 +320,7 @@ function(bubbly_lammps_error name regex body)
   file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${name}.in INPUT ${CMAKE_CURRENT_BINARY_DIR}/${name}.in.tmpl)
   add_test(NAME ${name}
            COMMAND ${CMAKE_COMMAND} "-DREGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake
-                   -- ${LAMMPS_EXECUTABLE} -in ${CMAKE_CURRENT_BINARY_DIR}/${name}.in -log none)
+                   -- ${BUBBLY_TEST_LAMMPS} -in ${CMAKE_CURRENT_BINARY_DIR}/${name}.in -log none)
   set_tests_properties(${name} PROPERTIES LABELS "unit;failure" TIMEOUT 60)
 endfunction()
 bubbly_lammps_error(dsmc_error_no_pair_style "Fix dsmc/bubble requires pair_style dsmc/bubble"
@@ -360,7 +360,7 @@ bubbly_lammps_error(dsmc_error_restitution_out_of_range "restitution 1.5 must li
 function(bubbly_streams_check name)
   add_test(NAME ${name}
            COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dsmc/streams.py
-                   --lmp ${LAMMPS_EXECUTABLE} --plugin $<TARGET_FILE:bubblyplugin>
+                   --lmp ${BUBBLY_TEST_LAMMPS} --plugin $<TARGET_FILE:bubblyplugin>
                    --case ${PROJECT_SOURCE_DIR}/cases/impinging-streams/in.streams ${ARGN})
   set_tests_properties(${name} PROPERTIES LABELS "mpi;regression" TIMEOUT 300)
 endfunction()
@@ -372,3 +372,11 @@ bubbly_streams_check(dsmc_streams_boundary_momentum_5_ranks_tiled --steps 3000 b
 bubbly_streams_check(dsmc_streams_layouts_tiled --steps 3000 layouts --layouts 1 5t --bitwise)
 # write_restart / read_restart in a fresh process continue exactly, with bubble/inject and bubble/wall
 bubbly_streams_check(dsmc_streams_restart_2_ranks --steps 1500 restart --ranks 2)
+
+# input fuzzing: generated malformed case files, plugin argument lists and coupled knobs each end
+# with a clear error, non-zero, within seconds; --check agrees with the run
+add_test(NAME fuzz_inputs
+         COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_inputs.py
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                 --plugin $<TARGET_FILE:bubblyplugin> --root ${PROJECT_SOURCE_DIR})
+set_tests_properties(fuzz_inputs PROPERTIES LABELS "mpi;failure" TIMEOUT 900)

@@ -1,6 +1,7 @@
 #include "input.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <sstream>
 
@@ -43,6 +44,9 @@ bool in_bounds(double v, const Bounds &b) {
 }  // namespace
 
 Input::Input(std::string path) : path_(std::move(path)) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path_, ec))
+    throw InputError(path_ + ": is a directory, not a case file (give the .toml file)");
   try {
     table_ = toml::parse_file(path_);
   } catch (const toml::parse_error &e) {
@@ -61,6 +65,10 @@ void Input::override_value(const std::string &assignment) {
   const std::string section = assignment.substr(0, dot);
   const std::string key = assignment.substr(dot + 1, eq - dot - 1);
   const std::string value = assignment.substr(eq + 1);
+  // TOML would take the first line and drop the rest without a word
+  if (assignment.find_first_of("\n\r") != std::string::npos)
+    throw InputError("--set " + section + "." + key +
+                     ": the argument holds a line break; give one key=value per --set");
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value);
@@ -126,7 +134,11 @@ void Input::missing(const std::string &section, const std::string &key,
   if (const auto *sec = section_table(section))
     for (const auto &[name, node] : *sec) {
       const std::string typo(name.str());
-      if (typo != key && edit_distance(typo, key) <= 2)
+      // a key the section knows is no typo of the missing one ('lo' for a missing 'hi')
+      const bool valid = std::any_of(known_.begin(), known_.end(), [&](const Known &k) {
+        return k.section == section && k.key == typo;
+      });
+      if (!valid && typo != key && edit_distance(typo, key) <= 2)
         throw InputError(where(section, typo) + ": " + label(section) + " unknown key '" + typo +
                          "' (did you mean '" + key + "'? it is required: " + meaning + ")");
     }

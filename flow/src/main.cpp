@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "averages.h"
 #include "bubbly/coupler/checkpoint.h"
 #include "bubbly/coupler/coupler.h"
@@ -166,6 +168,42 @@ void print_open_boundaries(const flow::Case &c) {
     }
 }
 
+// The memory a run needs, from peak resident sizes measured on 32^3-96^3 grids (one rank,
+// the cavity case): about 900 bytes a cell for the projection scheme, 1 450 for SIMPLE, 100
+// more with time averages, 400 more for the coupling's fields and deposits, and 100 MiB a rank
+// for the libraries. Compared with this node's memory for the ranks that share it.
+void check_memory(const flow::Case &c, MPI_Comm local, bool coupled) {
+  const double cells = double(c.grid.cells[0]) * c.grid.cells[1] * c.grid.cells[2];
+  double per_cell = c.solver.scheme == "simple" ? 1450.0 : 900.0;
+  if (c.output.average_from >= 0) per_cell += 100.0;
+  if (coupled) per_cell += 400.0;
+  int size = 1;
+  MPI_Comm_size(local, &size);
+  MPI_Comm node;
+  MPI_Comm_split_type(local, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int on_node = 1;
+  MPI_Comm_size(node, &on_node);
+  MPI_Comm_free(&node);
+  const double base = 100.0 * (1 << 20);
+  const double per_rank = base + per_cell * cells / size;
+  const double need = per_rank * on_node;
+  const double have = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  if (have > 0 && need > have) {
+    const double gib = double(1 << 30);
+    const double room = have - base * on_node;  // what a node of this size leaves for cells
+    char m[600];
+    std::snprintf(m, sizeof m,
+                  "%s: grid.cells = [%d, %d, %d] (%.3g cells) needs about %.3g GiB on each of "
+                  "the %d rank(s) on this node (%.0f bytes a cell, [solver] scheme = \"%s\"), "
+                  "%.3g GiB in all, but this node has %.3g GiB: use fewer cells, or about %.0f nodes "
+                  "of this size",
+                  c.path.c_str(), c.grid.cells[0], c.grid.cells[1], c.grid.cells[2], cells,
+                  per_rank / gib, on_node, per_cell, c.solver.scheme.c_str(), need / gib,
+                  have / gib, room > 0 ? std::ceil(per_cell * cells / room) : 0.0);
+    throw flow::InputError(m);
+  }
+}
+
 int run(int argc, char **argv, MPI_Comm local, bool coupled) {
   int rank = 0, size = 1;
   MPI_Comm_rank(local, &rank);
@@ -192,6 +230,8 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
   }
 
   const flow::Case c = flow::read_case(case_path, overrides);
+  // before any allocation of the grid: a case that cannot fit says so, in --check too
+  check_memory(c, local, coupled);
   const auto boxes = coupler::decompose_a1(c.grid.cells, size);
   const coupler::IndexBox mine = boxes[std::size_t(rank)];
   if (check_only) {

@@ -4,7 +4,9 @@
 
 #include "bubbly/coupler/text_file.h"
 
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <map>
@@ -34,6 +36,30 @@ void attribute(hid_t obj, const char *name, const double *v, hsize_t n) {
   H5Aclose(a);
   H5Sclose(space);
 }
+// A dataset's checksum: the sum mod 2^64 of a hash of each value's bits and its global cell
+// index. Sums commute, so every rank adds its own cells and one reduction gives the same
+// number for every layout; a flipped bit anywhere changes it.
+std::uint64_t mix(std::uint64_t z) {  // splitmix64's finaliser
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+std::uint64_t checksum(MPI_Comm comm, const std::array<int, 3> &cells, const IndexBox &owned,
+                       const std::vector<double> &values) {
+  std::uint64_t sum = 0;
+  std::size_t q = 0;
+  coupler::for_each_cell(owned, [&](int i, int j, int k) {
+    const std::uint64_t index =
+        std::uint64_t(i) + std::uint64_t(cells[0]) * (std::uint64_t(j) + std::uint64_t(cells[1]) * std::uint64_t(k));
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &values[q++], sizeof bits);
+    sum += mix(bits ^ mix(index + 0x9e3779b97f4a7c15ULL));
+  });
+  std::uint64_t total = 0;
+  MPI_Allreduce(&sum, &total, 1, MPI_UINT64_T, MPI_SUM, comm);
+  return total;
+}
+constexpr const char *kChecksum = "checksum";
 }  // namespace
 
 void write_cell_file(MPI_Comm comm, const std::string &path, const std::array<int, 3> &cells,
@@ -59,6 +85,14 @@ void write_cell_file(MPI_Comm comm, const std::string &path, const std::array<in
     hid_t memspace = H5Screate_simple(3, count, nullptr);
     check(H5Dwrite(dset, H5T_NATIVE_DOUBLE, memspace, filespace, xfer, d.values.data()),
           ("writing dataset " + d.name).c_str(), tmp_path);
+    {
+      const std::uint64_t sum = checksum(comm, cells, owned, d.values);
+      hid_t scalar = H5Screate(H5S_SCALAR);
+      hid_t a = H5Acreate2(dset, kChecksum, H5T_NATIVE_UINT64, scalar, H5P_DEFAULT, H5P_DEFAULT);
+      check(H5Awrite(a, H5T_NATIVE_UINT64, &sum), "checksum", tmp_path);
+      H5Aclose(a);
+      H5Sclose(scalar);
+    }
     H5Sclose(memspace);
     H5Dclose(dset);
     H5Sclose(filespace);
@@ -111,7 +145,20 @@ std::vector<std::vector<double>> read_cell_file(
     check(H5Dread(dset, H5T_NATIVE_DOUBLE, memspace, filespace, H5P_DEFAULT, v.data()), n.c_str());
     H5Sclose(memspace);
     H5Sclose(filespace);
+    // files written before checksums have none: those load unchecked
+    std::uint64_t stored = 0;
+    const bool has_sum = H5Aexists(dset, kChecksum) > 0;
+    if (has_sum) {
+      hid_t a = H5Aopen(dset, kChecksum, H5P_DEFAULT);
+      check(H5Aread(a, H5T_NATIVE_UINT64, &stored), "checksum", path);
+      H5Aclose(a);
+    }
     H5Dclose(dset);
+    if (has_sum && checksum(comm, cells, owned, v) != stored) {
+      H5Fclose(file);
+      throw std::runtime_error(path + ": dataset '" + n + "' does not match its checksum (the "
+                               "file is damaged)");
+    }
     out.push_back(std::move(v));
   }
   if (attributes)

@@ -257,7 +257,19 @@ def restart(args, work):
     shutil.copy(ck, bad)
     with h5py.File(bad, "r+") as h:
         h.attrs["step"] = np.array([12.7])
-    for path, steps, expect in ((ck, 20, "nothing to run"), (bad, 40, "is not a whole number")):
+    # one flipped bit in a dataset's bytes (a damaged disk) is caught by its checksum
+    flipped = os.path.join(work, "flipped.h5")
+    shutil.copy(ck, flipped)
+    with h5py.File(flipped, "r") as h:
+        name = sorted(h.keys())[0]
+        offset = h[name].id.get_offset() + 8 * (h[name].size // 2) + 3
+    with open(flipped, "r+b") as f:
+        f.seek(offset)
+        byte = f.read(1)[0]
+        f.seek(offset)
+        f.write(bytes([byte ^ 0x10]))
+    for path, steps, expect in ((ck, 20, "nothing to run"), (bad, 40, "is not a whole number"),
+                                (flipped, 40, "dataset '%s' does not match its checksum" % name)):
         cmd = ["mpirun", "--oversubscribe", "-np", "1", args.flow, case, "--restart", path,
                "--set", 'output.directory="%s"' % os.path.join(work, "refused")] + \
             sum([["--set", s] for s in common + ["time.steps=%d" % steps] + args.set], [])
