@@ -7,6 +7,9 @@ set_target_properties(bubblyplugin PROPERTIES PREFIX "" SUFFIX ".so"
 target_include_directories(bubblyplugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(bubblyplugin SYSTEM PRIVATE ${LAMMPS_SOURCE_HEADERS})
 target_compile_definitions(bubblyplugin PRIVATE LAMMPS_EXCEPTIONS LAMMPS_SMALLBIG)
+# without unique symbols (GCC makes inline and template statics so) dlclose unloads the plugin
+# in LAMMPS's destructor, where its unload hook still has MPI (bubblyplugin.cpp)
+target_compile_options(bubblyplugin PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-gnu-unique>)
 # HDF5 for the bubbles' time series (output/), the library bubbly-flow writes its fields with
 find_package(HDF5 REQUIRED COMPONENTS C)
 target_include_directories(bubblyplugin SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -1,14 +1,33 @@
 // Registers bubbly's LAMMPS styles with the plugin loader (`plugin load bubblyplugin.so`).
+#include "bubbly/coupler/coupler.h"
 #include "fix_bubble_couple.h"
 #include "fix_bubble_forces.h"
 #include "fix_bubble_inject.h"
 #include "fix_bubble_wall.h"
 #include "fix_dsmc_bubble.h"
+#include "lammps.h"
 #include "lammpsplugin.h"
 #include "pair_dsmc_bubble.h"
 #include "version.h"
 
 using namespace LAMMPS_NS;
+
+namespace {
+// A LAMMPS started beside bubbly-flow (-m 1) that ends its input without ever coupling (no fix
+// bubble/couple, or no run after it) would leave the flow waiting for a peer until its
+// watchdog fires. The plugin is unloaded (dlclose, in LAMMPS's destructor, MPI still up) on
+// every rank: tell the flow then, through the peer search it waits in (coupler.h decline).
+struct DeclineAtUnload {
+  bool armed = false;
+  ~DeclineAtUnload() {
+    int initialized = 0, finalized = 0;
+    MPI_Initialized(&initialized);
+    MPI_Finalized(&finalized);
+    if (armed && initialized && !finalized && !FixBubbleCouple::joined_coupling())
+      bubbly::coupler::Coupler::decline(300.0);
+  }
+} decline_at_unload;
+}  // namespace
 
 static Fix *bubble_couple_creator(LAMMPS *lmp, int argc, char **argv) {
   return new FixBubbleCouple(lmp, argc, argv);
@@ -35,6 +54,11 @@ static Pair *pair_dsmc_bubble_creator(LAMMPS *lmp) {
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc) {
+  {
+    auto *l = static_cast<LAMMPS *>(lmp);
+    decline_at_unload.armed = l->cscomm != MPI_COMM_NULL && l->cscomm != 0 &&
+                              bubbly::coupler::Coupler::peer_exists(l->world);
+  }
   auto register_plugin = (lammpsplugin_regfunc)regfunc;
   lammpsplugin_t plugin;
   plugin.version = LAMMPS_VERSION;

@@ -62,6 +62,7 @@ FixBubbleCouple::FixBubbleCouple(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
                                       arg[iarg + 1]));
     } else if (key == "watchdog") {
       watchdog_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      watchdog_stated_ = true;
       if (!(watchdog_ > 0))
         error->all(FLERR, fmt::format("Illegal fix bubble/couple watchdog {}: must be > 0 s",
                                       arg[iarg + 1]));
@@ -204,8 +205,10 @@ void FixBubbleCouple::start() {
   block_ = update->ntimestep / substeps_;
   mine.first_step = long(block_);
   cpl::Handshake flow;
+  joined_ = true;
   try {
-    coupler_ = std::make_unique<cpl::Coupler>(world, cpl::Side::particles, watchdog_);
+    coupler_ = std::make_unique<cpl::Coupler>(world, cpl::Side::particles, watchdog_,
+                                             !watchdog_stated_);
     flow = coupler_->handshake(mine);
   } catch (const cpl::HandshakeError &) {
     error->all(FLERR,

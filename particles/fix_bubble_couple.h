@@ -48,6 +48,9 @@ class FixBubbleCouple : public Fix {
   // step's phi deposit, spread by the filter
   void add_liquid_force(const double x[3], const double f[3]);
   bool coupled() const { return coupler_ != nullptr; }
+  // some fix bubble/couple of this process has joined the search for bubbly-flow (the plugin
+  // tells a waiting flow at unload when none did: bubblyplugin.cpp)
+  static bool joined_coupling() { return joined_; }
   // sum over cells of w_c^2 / V_cell at x: a bubble of volume V there contributes V times this
   // to its own filtered gas fraction
   double self_fraction_per_volume(const double x[3]) const;
@@ -91,7 +94,9 @@ class FixBubbleCouple : public Fix {
   [[noreturn]] void fail(const bubbly::coupler::Error &e);
 
   int substeps_ = 0;
+  inline static bool joined_ = false;
   double watchdog_ = 300;
+  bool watchdog_stated_ = false;  // unstated: adaptive for the step exchanges (coupler.h)
   bool selftest_ = false;
   std::vector<bubbly::coupler::FieldSpec> fields_out_, fields_in_;
 

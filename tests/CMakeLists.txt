@@ -373,6 +373,14 @@ bubbly_streams_check(dsmc_streams_layouts_tiled --steps 3000 layouts --layouts 1
 # write_restart / read_restart in a fresh process continue exactly, with bubble/inject and bubble/wall
 bubbly_streams_check(dsmc_streams_restart_2_ranks --steps 1500 restart --ranks 2)
 
+# a silent peer with the default watchdog: an input without fix bubble/couple ends the job in
+# seconds; a SIGSTOP'd rank of either program within the adaptive watchdog's 60 s floor
+add_test(NAME coupling_failure_silent_peer
+         COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/silent_peer.py
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                 --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/bubble-column-t1)
+set_tests_properties(coupling_failure_silent_peer PROPERTIES LABELS "mpi;failure" TIMEOUT 600)
+
 # input fuzzing: generated malformed case files, plugin argument lists and coupled knobs each end
 # with a clear error, non-zero, within seconds; --check agrees with the run
 add_test(NAME fuzz_inputs

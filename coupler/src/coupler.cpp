@@ -1,5 +1,6 @@
 #include "bubbly/coupler/coupler.h"
 
+#include <algorithm>
 #include <chrono>
 #include <climits>
 #include <cstdio>
@@ -30,12 +31,18 @@ bool Coupler::peer_exists(MPI_Comm local) {
   return world > mine;
 }
 
-void Coupler::wait_all(std::vector<MPI_Request> &requests, const char *what) {
+double Coupler::step_limit() const {
+  if (!adaptive_ || answers_ == 0) return watchdog_;
+  return std::min(watchdog_, std::max(kAnswerFloor, kAnswerFactor * slowest_answer_));
+}
+
+void Coupler::wait_all(std::vector<MPI_Request> &requests, const char *what, bool answer) {
   if (requests.empty()) return;
   // Poll rather than block: a peer that died or hangs must not hang us (DESIGN.md "never
   // hang"), and sleeping between polls leaves the core to the other program when the two
   // oversubscribe the machine.
   const auto start = std::chrono::steady_clock::now();
+  const double limit = answer ? step_limit() : watchdog_;
   int done = 0;
   for (long polls = 0;; ++polls) {
     MPI_Testall(int(requests.size()), requests.data(), &done, MPI_STATUSES_IGNORE);
@@ -43,22 +50,55 @@ void Coupler::wait_all(std::vector<MPI_Request> &requests, const char *what) {
     if (polls > 200) {
       const double waited =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (waited > watchdog_) {
+      if (waited > limit) {
         std::ostringstream m;
         m << side_name(side_) << " rank " << rank_ << ": no answer from "
-          << side_name(side_ == Side::flow ? Side::particles : Side::flow) << " for " << watchdog_
-          << " s while waiting for " << what
-          << " (the other program stopped or is stuck; raise the watchdog if its steps are slow)";
+          << side_name(side_ == Side::flow ? Side::particles : Side::flow) << " for " << limit
+          << " s while waiting for " << what;
+        if (step_ >= 0) m << " (flow step " << step_ << ")";
+        if (answer && adaptive_ && answers_ > 0)
+          m << "; its " << answers_ << " answers so far took at most " << slowest_answer_
+            << " s, and the watchdog allows " << kAnswerFactor << " x that, at least "
+            << kAnswerFloor << " s, at most " << watchdog_
+            << " s. The other program is stopped, hung or lost; if its steps are only slow, "
+               "state a fixed watchdog ([coupling] watchdog, fix bubble/couple watchdog)";
+        else
+          m << " (the other program stopped or is stuck; raise the watchdog if it is only slow)";
         throw Error(m.str());
       }
       std::this_thread::sleep_for(std::chrono::microseconds(polls < 2000 ? 5 : 200));
     }
   }
+  if (answer) {
+    slowest_answer_ = std::max(
+        slowest_answer_,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    ++answers_;
+  }
   requests.clear();
 }
 
-Coupler::Coupler(MPI_Comm local, Side side, double watchdog_seconds)
-    : local_(local), side_(side), watchdog_(watchdog_seconds) {
+void Coupler::decline(double wait_seconds) {
+  int world_rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &world_rank);
+  // the particles' entry of the peer search, -1: "ended without coupling" (coupler ctor)
+  int mine[2] = {INT_MAX, -1};
+  int leaders[2] = {INT_MAX, INT_MAX};
+  MPI_Request req = MPI_REQUEST_NULL;
+  MPI_Iallreduce(mine, leaders, 2, MPI_INT, MPI_MIN, MPI_COMM_WORLD, &req);
+  const auto start = std::chrono::steady_clock::now();
+  for (int done = 0; !done;) {
+    MPI_Test(&req, &done, MPI_STATUS_IGNORE);
+    if (done) break;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+        wait_seconds)
+      return;  // the other program is gone or stuck: nothing more to tell it
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
+
+Coupler::Coupler(MPI_Comm local, Side side, double watchdog_seconds, bool adaptive)
+    : local_(local), side_(side), watchdog_(watchdog_seconds), adaptive_(adaptive) {
   MPI_Comm_rank(local_, &rank_);
   MPI_Comm_size(local_, &size_);
   int world_rank = 0;
@@ -70,6 +110,9 @@ Coupler::Coupler(MPI_Comm local, Side side, double watchdog_seconds)
   MPI_Iallreduce(mine, leaders, 2, MPI_INT, MPI_MIN, MPI_COMM_WORLD, &req[0]);
   wait_all(req, "the other program to start coupling (is fix bubble/couple in the LAMMPS input?)");
   const int remote_leader = leaders[side == Side::flow ? 1 : 0];
+  if (remote_leader == -1)
+    throw Error("LAMMPS ended its input without coupling: it has no fix bubble/couple, or no "
+                "run after it (add 'fix ID all bubble/couple substeps N' and a run)");
   if (remote_leader == INT_MAX)
     throw Error(std::string(side_name(side)) +
                 ": no process of the other program joined the coupling; launch as "
@@ -208,7 +251,8 @@ void Coupler::send_cells(std::int64_t step, const CellStore<T> &store, int tag, 
   }
   // The sends complete once the other side has posted its receives; waiting here keeps the
   // buffers simple and costs nothing, since the sender next waits for the other side anyway.
-  wait_all(req, what);
+  step_ = step;
+  wait_all(req, what, true);
 }
 
 void Coupler::send_fields(std::int64_t step, const CellArray &fields) {
@@ -227,7 +271,8 @@ Coupler::Kind Coupler::receive_from_partners(std::int64_t step, int tag,
     req.emplace_back();
     MPI_Irecv(p.recv.data(), int(p.recv.size()), MPI_BYTE, p.rank, tag, inter_, &req.back());
   }
-  wait_all(req, what);
+  step_ = step;
+  wait_all(req, what, true);
   Kind kind = kData;
   bool first = true;
   for (auto &p : partners_) {

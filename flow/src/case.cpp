@@ -394,6 +394,8 @@ Case read_case(const std::string &path, const std::vector<std::string> &override
       in.integer("coupling", "substeps", 20, {1.0, 1e6, false}, "bubble steps per flow step N_i"));
   c.coupling.halo = int(in.integer("coupling", "halo", 2, {0.0, 64.0, false},
                                    "cells added around each LAMMPS sub-domain"));
+  // unstated, the step exchanges' limit adapts to the answers seen (coupler.h)
+  c.coupling.adaptive_watchdog = !in.has("coupling", "watchdog");
   c.coupling.watchdog = in.real("coupling", "watchdog", 300.0, Bounds::positive(),
                                 "seconds to wait for the other program before ending the job");
   auto fields = [&](const char *key, std::vector<std::string> fallback, const char *meaning) {

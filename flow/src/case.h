@@ -69,7 +69,8 @@ struct Case {
   struct Coupling {
     int substeps = 1;
     int halo = 1;
-    double watchdog = 120;
+    double watchdog = 300;
+    bool adaptive_watchdog = true;  // watchdog not stated: the step exchanges' limit adapts
     // the gas's share of the pressure increment: "implicit" (projection: the liquid takes it
     // with weight 1 in the projection, stable at any gas fraction) or "lagged" (through the
     // bubbles' reaction one flow step later, seed eq. 4 as written; SIMPLE's only choice)

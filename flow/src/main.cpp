@@ -397,7 +397,8 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
   }
   // the handshake after a restart has set first_step: both programs must resume together
   if (coupled) {
-    link = std::make_unique<coupler::Coupler>(local, coupler::Side::flow, c.coupling.watchdog);
+    link = std::make_unique<coupler::Coupler>(local, coupler::Side::flow, c.coupling.watchdog,
+                                          c.coupling.adaptive_watchdog);
     coupler::Handshake h;
     h.program = std::string("bubbly-flow ") + BUBBLY_VERSION;
     h.ranks = size;

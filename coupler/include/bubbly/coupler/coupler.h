@@ -78,7 +78,18 @@ class Coupler {
   // Finds the peer program (a reduction on MPI_COMM_WORLD both programs make) and builds the
   // intercommunicator. `local` is this program's communicator after the -mpicolor split.
   // Waits at most `watchdog_seconds` for the peer at every blocking point; throws Error then.
-  Coupler(MPI_Comm local, Side side, double watchdog_seconds);
+  // An adaptive watchdog (the default of both programs) shortens the wait for the step
+  // exchanges once some have been made: kAnswerFactor x the slowest answer so far, at least
+  // kAnswerFloor s, at most watchdog_seconds. A stopped or hung peer is then found in about a
+  // minute on a laptop, while a cluster's slow steps raise the limit by themselves.
+  Coupler(MPI_Comm local, Side side, double watchdog_seconds, bool adaptive = false);
+  static constexpr double kAnswerFactor = 100.0;
+  static constexpr double kAnswerFloor = 60.0;
+  // A program that ends without ever coupling (a LAMMPS input without fix bubble/couple, or
+  // no run after it) joins the peer search with this word instead, so that the other program
+  // stops at once with a message instead of waiting out its watchdog. Collective over the
+  // calling program's processes; waits at most wait_seconds for the other.
+  static void decline(double wait_seconds);
   ~Coupler();
   Coupler(const Coupler &) = delete;
   Coupler &operator=(const Coupler &) = delete;
@@ -127,7 +138,9 @@ class Coupler {
     std::int64_t kind;
   };
 
-  void wait_all(std::vector<MPI_Request> &requests, const char *what);
+  // `answer`: a step exchange, timed by the adaptive watchdog (and timing it)
+  void wait_all(std::vector<MPI_Request> &requests, const char *what, bool answer = false);
+  double step_limit() const;
   void post_header_only(std::int64_t step, Kind kind, int tag);
   // Sends each partner its share of `store` (all components over the shared cells).
   template <class T>
@@ -140,6 +153,10 @@ class Coupler {
   MPI_Comm inter_ = MPI_COMM_NULL;
   Side side_;
   double watchdog_;
+  bool adaptive_ = false;
+  double slowest_answer_ = 0;  // s, the longest step exchange wait so far
+  std::int64_t answers_ = 0;
+  std::int64_t step_ = -1;  // the flow step of the exchange under way, for messages
   int rank_ = 0, size_ = 1, remote_size_ = 0;
   int components_out_ = 0, components_in_ = 0;
   IndexBox my_box_;
