@@ -47,8 +47,10 @@ foreach(style brick tiled)
 endforeach()
 bubbly_coupled_test(coupling_selftest_tiled_balance_fix_3_4 "mpi;regression" -A 3 -B 4 --style tiled --balance fix)
 
-# failures: each must end the whole job non-zero within 30 s, with its message
-foreach(fault domain dt lammps-error flow-abort lammps-short flow-short lammps-stall two-couplings)
+# failures: each must end the whole job non-zero within 30 s, with its message, under the default
+# watchdog (before the coupling starts, mid-run, at the first and the last step)
+foreach(fault domain dt lammps-error flow-abort lammps-short flow-short lammps-stall two-couplings
+              lammps-error-start lammps-error-end flow-abort-first flow-abort-last)
   bubbly_coupled_test(coupling_failure_${fault} "mpi;failure" -A 2 -B 3 --fault ${fault} --time-limit 30)
 endforeach()
 
@@ -377,7 +379,7 @@ bubbly_streams_check(dsmc_streams_restart_2_ranks --steps 1500 restart --ranks 2
 # seconds; a SIGSTOP'd rank of either program within the adaptive watchdog's 60 s floor
 add_test(NAME coupling_failure_silent_peer
          COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/silent_peer.py
-                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
                  --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/bubble-column-t1)
 set_tests_properties(coupling_failure_silent_peer PROPERTIES LABELS "mpi;failure" TIMEOUT 600)
 
@@ -385,6 +387,6 @@ set_tests_properties(coupling_failure_silent_peer PROPERTIES LABELS "mpi;failure
 # with a clear error, non-zero, within seconds; --check agrees with the run
 add_test(NAME fuzz_inputs
          COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_inputs.py
-                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${LAMMPS_EXECUTABLE}
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
                  --plugin $<TARGET_FILE:bubblyplugin> --root ${PROJECT_SOURCE_DIR})
 set_tests_properties(fuzz_inputs PROPERTIES LABELS "mpi;failure" TIMEOUT 900)

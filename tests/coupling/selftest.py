@@ -66,7 +66,7 @@ steps = {steps}
 [coupling]
 substeps = {SUBSTEPS}
 halo = 1
-watchdog = {watchdog}
+{"" if watchdog is None else "watchdog = %r" % watchdog}
 
 [selftest]
 enabled = true
@@ -88,6 +88,8 @@ def write_lammps_input(path, plugin, style, balance, steps, dt_bub, fault, watch
         runs = f"run {half}\nbalance 1.0 {how}\nrun {total - half}"
     elif fault == "lammps-error":
         runs = f"run {half}\nfix broken all no/such/style\nrun {total - half}"
+    elif fault == "lammps-error-end":  # after the last exchange, while the flow ends
+        runs = f"run {total}\nfix broken all no/such/style"
     elif fault == "lammps-short":
         runs = f"run {half}"
     elif fault == "flow-short":
@@ -97,6 +99,8 @@ def write_lammps_input(path, plugin, style, balance, steps, dt_bub, fault, watch
     else:
         runs = f"run {total}"
     second = f"fix cpl2 all bubble/couple substeps {SUBSTEPS} selftest yes\n" if fault == "two-couplings" else ""
+    # before the coupling starts: an error in the set-up, before fix bubble/couple exists
+    early = "velocity all create no-such-temperature 1\n" if fault == "lammps-error-start" else ""
     with open(path, "w") as f:
         f.write(f"""# coupling self-test, written by tests/coupling/selftest.py
 plugin load {plugin}
@@ -110,10 +114,10 @@ mass 1 1.0e-6
 neighbor 0.05 bin
 neigh_modify every 1 delay 0 check yes
 timestep {dt_bub!r}
-fix move all nve
+{early}fix move all nve
 fix walls all wall/reflect xlo EDGE xhi EDGE ylo EDGE yhi EDGE zlo EDGE zhi EDGE
 {bal_fix}
-fix cpl all bubble/couple substeps {SUBSTEPS} selftest yes watchdog {watchdog}
+fix cpl all bubble/couple substeps {SUBSTEPS} selftest yes{"" if watchdog is None else " watchdog %r" % watchdog}
 {second}thermo_style custom step atoms f_cpl[1] f_cpl[2]
 thermo {SUBSTEPS * 4}
 {runs}
@@ -133,7 +137,9 @@ def main():
     ap.add_argument("--atoms", type=int, default=400)
     ap.add_argument("--steps", type=int, default=24)
     ap.add_argument("--fault", choices=["none", "domain", "dt", "lammps-error", "flow-abort", "lammps-short",
-                                        "flow-short", "lammps-stall", "two-couplings"], default="none")
+                                        "flow-short", "lammps-stall", "two-couplings", "lammps-error-start",
+                                        "lammps-error-end", "flow-abort-first", "flow-abort-last"],
+                    default="none")
     ap.add_argument("--color-flag", choices=["-m", "-mpicolor"], default="-m",
                     help="how LAMMPS is told its colour (the set-up patches LAMMPS to accept -mpicolor)")
     ap.add_argument("--time-limit", type=float, default=30.0, help="seconds the job may take (default 30)")
@@ -149,10 +155,11 @@ def main():
         box_hi[2] = 1.0
     if args.fault == "dt":
         dt_bub = 2.0e-3
-    if args.fault == "flow-abort":
-        abort_at = args.steps // 2
-    # a LAMMPS error must end the job at once, not when the flow's watchdog (default 300 s) fires
-    watchdog = {"lammps-stall": 5.0, "lammps-error": 300.0, "two-couplings": 300.0}.get(args.fault, 20.0)
+    abort_at = {"flow-abort": args.steps // 2, "flow-abort-first": 0,
+                "flow-abort-last": args.steps - 1}.get(args.fault, -1)
+    # every error must end the job at once with the default watchdog (300 s at start-up,
+    # adaptive after), not when it fires; the stall tests a stated one
+    watchdog = 5.0 if args.fault == "lammps-stall" else None
     write_atoms(os.path.join(work, "atoms.data"), args.atoms, 2026, box_hi)
     write_case(os.path.join(work, "case.toml"), args.atoms, args.steps, abort_at, SUBSTEPS * DT_BUB, watchdog)
     write_lammps_input(os.path.join(work, "in.selftest"), os.path.abspath(args.plugin), args.style,
@@ -228,6 +235,10 @@ def main():
                    r"LAMMPS needs timestep 0.001 s; LAMMPS has timestep 0.002 s"],
             "lammps-error": [r"ERROR: Unrecognized fix style 'no/such/style'"],
             "flow-abort": [r"bubbly-flow: error on rank \d+: self-test: injected flow failure at step"],
+            "flow-abort-first": [r"bubbly-flow: error on rank \d+: self-test: injected flow failure at step 0 "],
+            "flow-abort-last": [r"bubbly-flow: error on rank \d+: self-test: injected flow failure at step 23 "],
+            "lammps-error-start": [r"ERROR: .*velocity"],
+            "lammps-error-end": [r"ERROR: Unrecognized fix style 'no/such/style'"],
             "lammps-short": [r"bubbly-flow: error on rank \d+: LAMMPS ended after 12 flow steps, but the case has 24"],
             "flow-short": [r"ERROR: Fix bubble/couple: bubbly-flow has finished after 24 flow steps, but this LAMMPS run"],
             "lammps-stall": [r"bubbly-flow: error on rank \d+: bubbly-flow rank \d+: no answer from LAMMPS for 5 s"],
