@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "bubbly/coupler/checkpoint.h"
+#include "bubbly/coupler/text_file.h"
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -232,6 +233,18 @@ void FixBubbleCouple::start() {
     }
   }
   bubbles_out_ = bubbles_out_ && !selftest_ && !flow.output_directory.empty();
+  namespace ckpt = bubbly::coupler::checkpoint;
+  // a continued run checks the pair's LAMMPS half it started from (read_restart has read it)
+  if (comm->me == 0 && block_ > 0 && !flow.output_directory.empty()) {
+    const std::string half = ckpt::file(flow.output_directory, ckpt::Half::lammps, long(block_));
+    std::string wrong;
+    try {
+      wrong = ckpt::verify(half);
+    } catch (const std::exception &e) {
+      wrong = e.what();
+    }
+    if (!wrong.empty()) error->one(FLERR, fmt::format("fix bubble/couple: {}", wrong));
+  }
   if (flow.checkpoint_every > 0 && !selftest_)
     start_checkpoints(flow.checkpoint_every, flow.output_directory);
   grid_.cells = flow.cells;
@@ -291,9 +304,18 @@ void FixBubbleCouple::finish_checkpoint() {
   namespace ckpt = bubbly::coupler::checkpoint;
   if (comm->me == 0) {
     const long step = long(pending_restart_ / substeps_);
+    const std::string partial = ckpt::lammps_partial(checkpoint_dir_, pending_restart_);
+    // the checksum first: a half under its final name always has one
+    try {
+      bubbly::coupler::write_text_file(
+          ckpt::file(checkpoint_dir_, ckpt::Half::lammps, step) + ".sum",
+          ckpt::checksum_text(partial) + "\n");
+    } catch (const std::exception &e) {
+      error->one(FLERR, fmt::format("fix bubble/couple: the checkpoint of flow step {}: {}", step,
+                                    e.what()));
+    }
     std::error_code ec;
-    std::filesystem::rename(ckpt::lammps_partial(checkpoint_dir_, pending_restart_),
-                            ckpt::file(checkpoint_dir_, ckpt::Half::lammps, step), ec);
+    std::filesystem::rename(partial, ckpt::file(checkpoint_dir_, ckpt::Half::lammps, step), ec);
     if (ec)
       error->one(FLERR, fmt::format("fix bubble/couple: cannot rename the restart file of flow "
                                     "step {} to {}: {}",

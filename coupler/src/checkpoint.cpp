@@ -3,6 +3,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
 #include <filesystem>
 #include <system_error>
 
@@ -60,20 +64,59 @@ long newest(const std::string &dir, bool coupled) {
   return -1;
 }
 
+namespace {
+// a half and, for LAMMPS's, its checksum beside it
+bool remove_half(const std::string &dir, Half half, long step) {
+  std::error_code ec;
+  const std::string path = file(dir, half, step);
+  if (half == Half::lammps) fs::remove(path + ".sum", ec);
+  return fs::remove(path, ec);
+}
+}  // namespace
+
 int prune(const std::string &dir, Half half, bool coupled) {
   const long keep = newest(dir, coupled);
   int removed = 0;
-  std::error_code ec;
   for (const long s : steps(dir, half))
-    if (s < keep && fs::remove(file(dir, half, s), ec)) ++removed;
+    if (s < keep && remove_half(dir, half, s)) ++removed;
   return removed;
+}
+
+std::string checksum_text(const std::string &path) {
+  // FNV-1a, 64 bits, over the file's bytes
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path + " for its checksum");
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  std::vector<char> buf(1 << 20);
+  while (in) {
+    in.read(buf.data(), std::streamsize(buf.size()));
+    const std::streamsize n = in.gcount();
+    for (std::streamsize i = 0; i < n; ++i) {
+      h ^= std::uint64_t(static_cast<unsigned char>(buf[std::size_t(i)]));
+      h *= 0x100000001b3ULL;
+    }
+  }
+  char text[40];
+  std::snprintf(text, sizeof text, "fnv1a64 %016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+std::string verify(const std::string &path) {
+  std::ifstream sum(path + ".sum");
+  if (!sum) return "";
+  std::string stored;
+  std::getline(sum, stored);
+  const std::string actual = checksum_text(path);
+  if (stored == actual) return "";
+  return path + " does not match its checksum (" + path + ".sum has '" + stored + "', the file '" +
+         actual + "'): the file is damaged";
 }
 
 int remove_after(const std::string &dir, Half half, long first_step) {
   int removed = 0;
   std::error_code ec;
   for (const long s : steps(dir, half))
-    if (s > first_step && fs::remove(file(dir, half, s), ec)) ++removed;
+    if (s > first_step && remove_half(dir, half, s)) ++removed;
   if (half == Half::lammps) {
     const std::string pre = kPartialPrefix;
     std::vector<fs::path> partial;

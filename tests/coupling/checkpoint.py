@@ -13,10 +13,12 @@ neighbour list, so a run that writes checkpoints is the one a restart continues.
 """
 import argparse
 import os
+import shutil
+import subprocess
 import sys
 import tempfile
 
-from t1_runs import SUBSTEPS, column_command, compare_final, final_state, program_arguments, run
+from t1_runs import ENV, SUBSTEPS, column_command, compare_final, final_state, program_arguments, run
 
 
 def coupled(args, work, steps, flow_extra, lammps_extra):
@@ -46,6 +48,26 @@ def main():
         if not all(f in left for f in pair) or any(f.endswith(".part") for f in left):
             sys.exit("after the first half the output directory holds %s; expected the pair %s "
                      "and no partial file" % (left, pair))
+        # a damaged copy of the pair: one flipped bit in LAMMPS's half is caught by its checksum
+        damaged = os.path.join(split, "damaged")
+        shutil.copytree(os.path.join(split, "out"), os.path.join(damaged, "out"))
+        half = os.path.join(damaged, "out", "checkpoint_%d.lammps" % n)
+        with open(half, "r+b") as f:
+            f.seek(os.path.getsize(half) // 2)
+            byte = f.read(1)[0]
+            f.seek(os.path.getsize(half) // 2)
+            f.write(bytes([byte ^ 0x04]))
+        p = subprocess.run(column_command(args, damaged, 2 * n, ["--set", "output.checkpoint_every=%d" % n,
+                                                                 "--restart", "latest"],
+                                          ["-var", "resume", "1", "-var", "checkpoints",
+                                           os.path.join(damaged, "out")]),
+                           env=ENV, cwd=damaged, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                           timeout=300)
+        caught = p.returncode != 0 and "does not match its checksum" in p.stdout
+        print("a flipped bit in checkpoint_%d.lammps: exit %d, %s" % (n, p.returncode, "refused by its checksum"
+                                                                     if caught else "NOT CAUGHT (FAIL)"))
+        if not caught:
+            print(p.stdout[-2000:])
         # both programs find the pair by themselves
         out = coupled(args, split, 2 * n, ["--set", "output.checkpoint_every=%d" % n, "--restart", "latest"],
                       ["-var", "resume", "1", "-var", "checkpoints", os.path.join(split, "out")])
@@ -53,7 +75,7 @@ def main():
             sys.exit("bubbly-flow did not restart")
         bubbles, fields = final_state(split, 2 * n)
     ok = compare_final(bubbles, fields, ref_bubbles, ref_fields,
-                       "after %d flow steps, restarted at step %d" % (2 * n, n))
+                       "after %d flow steps, restarted at step %d" % (2 * n, n)) and caught
     print("PASS" if ok else "FAIL")
     return 0 if ok else 1
 

@@ -63,3 +63,23 @@ TEST(Checkpoint, HandshakeCarriesTheInterval) {
   h.checkpoint_every = 250;
   EXPECT_EQ(Handshake::from_text(h.to_text()).checkpoint_every, 250);
 }
+
+TEST(Checkpoint, ChecksumCatchesAFlippedBit) {
+  const auto d = fresh_dir("checkpoint_sum");
+  const std::string f = ck::file(d, ck::Half::lammps, 10);
+  std::ofstream(f, std::ios::binary) << std::string(5000, 'a');
+  EXPECT_EQ(ck::verify(f), "");  // no .sum: nothing to check
+  std::ofstream(f + ".sum") << ck::checksum_text(f) << "\n";
+  EXPECT_EQ(ck::verify(f), "");
+  {
+    std::fstream io(f, std::ios::in | std::ios::out | std::ios::binary);
+    io.seekp(2500);
+    io.put('b');
+  }
+  EXPECT_NE(ck::verify(f).find("does not match its checksum"), std::string::npos);
+  // the half and its checksum go together
+  touch(ck::file(d, ck::Half::flow, 20));
+  touch(ck::file(d, ck::Half::lammps, 20));
+  EXPECT_EQ(ck::prune(d, ck::Half::lammps, true), 1);
+  EXPECT_FALSE(std::filesystem::exists(f + ".sum"));
+}

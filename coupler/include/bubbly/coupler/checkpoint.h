@@ -35,4 +35,11 @@ int prune(const std::string &dir, Half half, bool coupled);
 // files after first_step (and, for LAMMPS, any partial file left by a crash)
 int remove_after(const std::string &dir, Half half, long first_step);
 
+// LAMMPS's restart files carry no checksum: fix bubble/couple writes one beside its half,
+// FILE.sum (checksum_text of the file, written before the file gets its final name), and checks
+// it when a run continues from the pair. Throws std::runtime_error when the file is unreadable.
+std::string checksum_text(const std::string &path);
+// "" when FILE.sum is absent or matches; otherwise what is wrong
+std::string verify(const std::string &path);
+
 }  // namespace bubbly::coupler::checkpoint
