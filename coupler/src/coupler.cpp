@@ -43,6 +43,11 @@ void Coupler::wait_all(std::vector<MPI_Request> &requests, const char *what, boo
   // oversubscribe the machine.
   const auto start = std::chrono::steady_clock::now();
   const double limit = answer ? step_limit() : watchdog_;
+  // the sleep doubles from 10 us to 1 ms: a short wait is answered at once, and a long one (the
+  // other program's whole step) wakes this process about once a millisecond. Waking every few
+  // microseconds cost the other program's ranks a share of the cores they share with us: on
+  // the T1 column at 2:2 the flow's step took 15% longer (bench/column.sh).
+  long sleep_us = 10;
   int done = 0;
   for (long polls = 0;; ++polls) {
     MPI_Testall(int(requests.size()), requests.data(), &done, MPI_STATUSES_IGNORE);
@@ -66,7 +71,8 @@ void Coupler::wait_all(std::vector<MPI_Request> &requests, const char *what, boo
           m << " (the other program stopped or is stuck; raise the watchdog if it is only slow)";
         throw Error(m.str());
       }
-      std::this_thread::sleep_for(std::chrono::microseconds(polls < 2000 ? 5 : 200));
+      std::this_thread::sleep_for(std::chrono::microseconds(sleep_us));
+      sleep_us = std::min(2 * sleep_us, 1000L);
     }
   }
   if (answer) {

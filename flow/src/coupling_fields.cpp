@@ -2,6 +2,7 @@
 #include "coupling_fields.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -23,78 +24,117 @@ void CouplingFields::fill(ProjectionSolver &s, coupler::CellArray &out) {
   const auto &h = c_.grid.spacing;
   const auto &n = c_.grid.cells;
   const double dt = c_.dt;
-  // cell-centred velocity at any cell the halo reaches (faces i and i + 1)
-  auto U = [&](int comp, int i, int j, int k) {
-    Field &f = comp == 0 ? s.u() : comp == 1 ? s.v() : s.w();
-    return 0.5 * (f(i, j, k) + f(i + (comp == 0), j + (comp == 1), k + (comp == 2)));
-  };
-  // d/dx_d of a cell quantity: central inside and across periodic boundaries, one-sided in
-  // the first and last cell next to a wall, zero on a single-cell axis
-  auto derivative = [&](auto &&q, int d, int i, int j, int k) {
-    const int m = d == 0 ? i : d == 1 ? j : k;
-    const int di = d == 0, dj = d == 1, dk = d == 2;
-    if (n[std::size_t(d)] == 1) return 0.0;
+  // The cell-centred velocity (faces i and i + 1) once, over the owned cells and the one layer
+  // around them that the central differences read (the halo across rank and periodic
+  // boundaries; not beyond a wall, where the differences are one-sided). Every derivative
+  // below is then a difference of two of these values, as the formulas were before.
+  IndexBox pad = own_;
+  for (int d = 0; d < 3; ++d) {
+    if (n[std::size_t(d)] == 1) continue;
     const bool per = c_.boundaries.periodic(d);
-    if (!per && m == 0) return (q(i + di, j + dj, k + dk) - q(i, j, k)) / h[std::size_t(d)];
-    if (!per && m == n[std::size_t(d)] - 1)
-      return (q(i, j, k) - q(i - di, j - dj, k - dk)) / h[std::size_t(d)];
-    return (q(i + di, j + dj, k + dk) - q(i - di, j - dj, k - dk)) / (2.0 * h[std::size_t(d)]);
+    pad.lo[d] = per ? own_.lo[d] - 1 : std::max(own_.lo[d] - 1, 0);
+    pad.hi[d] = per ? own_.hi[d] + 1 : std::min(own_.hi[d] + 1, n[std::size_t(d)]);
+  }
+  const std::size_t padded = std::size_t(pad.cells());
+  const std::array<std::ptrdiff_t, 3> ps{1, pad.extent(0), std::ptrdiff_t(pad.extent(0)) * pad.extent(1)};
+  centre_.resize(3 * padded);
+  {
+    std::array<Field *, 3> face{&s.u(), &s.v(), &s.w()};
+    for (int c = 0; c < 3; ++c) {
+      Field &f = *face[std::size_t(c)];
+      double *uc = &centre_[std::size_t(c) * padded];
+      std::size_t q = 0;
+      coupler::for_each_cell(pad, [&](int i, int j, int k) {
+        uc[q++] = 0.5 * (f(i, j, k) + f(i + (c == 0), j + (c == 1), k + (c == 2)));
+      });
+    }
+  }
+  auto padded_index = [&](int i, int j, int k) {
+    return std::ptrdiff_t(i - pad.lo[0]) + ps[1] * (j - pad.lo[1]) + ps[2] * (k - pad.lo[2]);
+  };
+  // d/dx_d at padded offset o of cell coordinate m along d: central inside and across periodic
+  // boundaries, one-sided in the first and last cell next to a wall, zero on a single-cell axis
+  const std::array<bool, 3> per{c_.boundaries.periodic(0), c_.boundaries.periodic(1),
+                                c_.boundaries.periodic(2)};
+  auto derivative = [&](const double *q, int d, int m, std::ptrdiff_t o) {
+    const std::size_t a = std::size_t(d);
+    if (n[a] == 1) return 0.0;
+    const std::ptrdiff_t sd = ps[a];
+    if (!per[a] && m == 0) return (q[o + sd] - q[o]) / h[a];
+    if (!per[a] && m == n[a] - 1) return (q[o] - q[o - sd]) / h[a];
+    return (q[o + sd] - q[o - sd]) / (2.0 * h[a]);
   };
   const std::size_t cells = std::size_t(own_.cells());
   if (previous_velocity_.size() != 3 * cells) previous_velocity_.assign(3 * cells, 0.0);
   std::vector<double> now(3 * cells);
-  std::size_t q = 0;
-  coupler::for_each_cell(own_, [&](int i, int j, int k) {
-    for (int c = 0; c < 3; ++c) now[3 * q + std::size_t(c)] = U(c, i, j, k);
-    ++q;
-  });
+  {
+    std::size_t q = 0;
+    coupler::for_each_cell(own_, [&](int i, int j, int k) {
+      const std::ptrdiff_t o = padded_index(i, j, k);
+      for (std::size_t c = 0; c < 3; ++c) now[3 * q + c] = centre_[c * padded + std::size_t(o)];
+      ++q;
+    });
+  }
   if (!have_previous_) previous_velocity_ = now;
+  const double *uc[3] = {&centre_[0], &centre_[padded], &centre_[2 * padded]};
   Field &p = s.p();
-  auto pressure = [&](int i, int j, int k) { return p(i, j, k); };
   int offset = 0;
   for (const auto &f : c_.coupling.fields_out) {
     // one loop per field (the name is looked at once, not per cell)
     auto each = [&](auto &&body) {
-      q = 0;
+      std::size_t q = 0;
       coupler::for_each_cell(own_, [&](int i, int j, int k) {
-        body(i, j, k);
+        body(q, i, j, k, padded_index(i, j, k));
         ++q;
       });
     };
     if (f.name == "u") {
-      each([&](int i, int j, int k) {
+      each([&](std::size_t q, int i, int j, int k, std::ptrdiff_t) {
         for (int c = 0; c < 3; ++c) out.at(offset + c, i, j, k) = now[3 * q + std::size_t(c)];
       });
     } else if (f.name == "grad_p") {
-      each([&](int i, int j, int k) {
-        for (int d = 0; d < 3; ++d) out.at(offset + d, i, j, k) = derivative(pressure, d, i, j, k);
+      each([&](std::size_t, int i, int j, int k, std::ptrdiff_t) {
+        const int m[3] = {i, j, k};
+        for (int d = 0; d < 3; ++d) {
+          const std::size_t a = std::size_t(d);
+          const int di = d == 0, dj = d == 1, dk = d == 2;
+          double g = 0.0;
+          if (n[a] == 1)
+            g = 0.0;
+          else if (!per[a] && m[d] == 0)
+            g = (p(i + di, j + dj, k + dk) - p(i, j, k)) / h[a];
+          else if (!per[a] && m[d] == n[a] - 1)
+            g = (p(i, j, k) - p(i - di, j - dj, k - dk)) / h[a];
+          else
+            g = (p(i + di, j + dj, k + dk) - p(i - di, j - dj, k - dk)) / (2.0 * h[a]);
+          out.at(offset + d, i, j, k) = g;
+        }
       });
     } else if (f.name == "DuDt") {
       // du/dt + (u . grad) u at the cell centre
-      each([&](int i, int j, int k) {
+      each([&](std::size_t q, int i, int j, int k, std::ptrdiff_t o) {
+        const int m[3] = {i, j, k};
         for (int c = 0; c < 3; ++c) {
-          auto uc = [&](int a, int b, int e) { return U(c, a, b, e); };
           double adv = 0;
           for (int d = 0; d < 3; ++d)
-            adv += now[3 * q + std::size_t(d)] * derivative(uc, d, i, j, k);
+            adv += now[3 * q + std::size_t(d)] * derivative(uc[c], d, m[d], o);
           out.at(offset + c, i, j, k) =
               (now[3 * q + std::size_t(c)] - previous_velocity_[3 * q + std::size_t(c)]) / dt + adv;
         }
       });
     } else if (f.name == "vorticity") {
-      auto ux = [&](int a, int b, int e) { return U(0, a, b, e); };
-      auto uy = [&](int a, int b, int e) { return U(1, a, b, e); };
-      auto uz = [&](int a, int b, int e) { return U(2, a, b, e); };
-      each([&](int i, int j, int k) {
-        out.at(offset + 0, i, j, k) = derivative(uz, 1, i, j, k) - derivative(uy, 2, i, j, k);
-        out.at(offset + 1, i, j, k) = derivative(ux, 2, i, j, k) - derivative(uz, 0, i, j, k);
-        out.at(offset + 2, i, j, k) = derivative(uy, 0, i, j, k) - derivative(ux, 1, i, j, k);
+      each([&](std::size_t, int i, int j, int k, std::ptrdiff_t o) {
+        out.at(offset + 0, i, j, k) = derivative(uc[2], 1, j, o) - derivative(uc[1], 2, k, o);
+        out.at(offset + 1, i, j, k) = derivative(uc[0], 2, k, o) - derivative(uc[2], 0, i, o);
+        out.at(offset + 2, i, j, k) = derivative(uc[1], 0, i, o) - derivative(uc[0], 1, j, o);
       });
     } else if (f.name == "eps_l") {
       const Field &eps = s.eps();
-      each([&](int i, int j, int k) { out.at(offset, i, j, k) = eps(i, j, k); });
+      each([&](std::size_t, int i, int j, int k, std::ptrdiff_t) {
+        out.at(offset, i, j, k) = eps(i, j, k);
+      });
     } else if (f.name == "p") {
-      each([&](int i, int j, int k) { out.at(offset, i, j, k) = p(i, j, k); });
+      each([&](std::size_t, int i, int j, int k, std::ptrdiff_t) { out.at(offset, i, j, k) = p(i, j, k); });
     }
     offset += f.components;
   }

@@ -45,6 +45,7 @@ class CouplingFields {
   const Case &c_;
   IndexBox own_;
   std::vector<double> previous_velocity_;  // 3 per owned cell, from the last fill()
+  std::vector<double> centre_;  // fill()'s cell-centred velocity around the owned box, by component
   bool have_previous_ = false;
   int volume_component_ = -1, force_component_ = -1;
 };
