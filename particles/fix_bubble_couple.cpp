@@ -602,14 +602,19 @@ double FixBubbleCouple::self_fraction_per_volume(const double x[3]) const {
 }
 
 void FixBubbleCouple::add_liquid_force(const double x[3], const double f[3]) {
+  // every bubble at every bubble step: the row's offset once, the components a plane apart
+  // (the same sums in the same order as liquid_force_.at(c, i, j, k) per cell)
   const Stencil &st = stencil_at(x);
+  const std::size_t plane = std::size_t(liquid_force_.box.cells());
+  double *sums = liquid_force_.data.data();
   for (int a = 0; a < st.count[2]; ++a)
     for (int b = 0; b < st.count[1]; ++b) {
       const double wzy = st.weight[2][a] * st.weight[1][b];
+      const std::size_t row = liquid_force_.index(0, st.cell[0][0], st.cell[1][b], st.cell[2][a]);
       for (int q = 0; q < st.count[0]; ++q) {
         const double w = wzy * st.weight[0][q];
-        for (int c = 0; c < 3; ++c)
-          liquid_force_.at(c, st.cell[0][q], st.cell[1][b], st.cell[2][a]) += w * f[c];
+        double *cell = sums + row + std::size_t(st.cell[0][q] - st.cell[0][0]);
+        for (int c = 0; c < 3; ++c) cell[std::size_t(c) * plane] += w * f[c];
       }
     }
 }
