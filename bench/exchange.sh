@@ -29,12 +29,12 @@ TOML
 cat >"$work/in.bench" <<LMP
 plugin load $root/build/bubblyplugin.so
 units si
-atom_style atomic
+atom_style sphere
 boundary f f f
 region box block 0 0.32 0 0.32 0 0.32
 create_box 1 box
 create_atoms 1 random 64 1234 NULL
-mass 1 1.0e-6
+set type 1 diameter 0.004 density 1.0
 timestep 1.0e-3
 fix cpl all bubble/couple substeps 1 watchdog 120
 thermo 0

@@ -152,6 +152,11 @@ void FixBubbleCouple::init() {
                                     "couples to one bubbly-flow through one fix bubble/couple",
                                     id, modify->fix[f]->id));
   if (domain->triclinic) error->all(FLERR, "Fix bubble/couple requires an orthogonal box");
+  // the deposits are the bubbles' volumes: without radii there is nothing to deposit
+  if (!selftest_ && !atom->radius_flag)
+    error->all(FLERR, fmt::format("Fix bubble/couple {}: the bubbles' gas volume needs their radii; "
+                                  "use atom_style sphere (this input has atom_style {})",
+                                  id, atom->atom_style));
   if (domain->xperiodic || domain->yperiodic || domain->zperiodic)
     error->all(FLERR,
                "Fix bubble/couple does not support periodic boundaries yet; "

@@ -264,7 +264,8 @@ def fuzz_coupled(args, work):
     case = os.path.join(args.root, "cases", "bubble-column-t1")
     knobs = [("e", "1.5"), ("e", "abc"), ("vs", "-0.0049"), ("vs", "nan"), ("dt", "0"), ("swarm", "maybe"),
              ("seed", "abc"), ("substeps", "7")]
-    print("coupled: %d bad knobs of the T1 column's in.column, default watchdog" % len(knobs))
+    print("coupled: %d bad knobs of the T1 column's in.column and an input without radii, default "
+          "watchdog" % len(knobs))
     for name, value in knobs:
         cmd = ["mpirun", "--oversubscribe", "-np", "1", args.flow, os.path.join(case, "case-10mm.toml"),
                "--set", "time.steps=20", "--set", 'output.directory="%s"' % os.path.join(work, "out"),
@@ -272,11 +273,26 @@ def fuzz_coupled(args, work):
                "-var", name, value, "-var", "plugin", os.path.abspath(args.plugin), "-var", "steps", "200",
                "-log", "none"]
         code, out, took = execute(cmd, work, limit=60)
-        errors = [ln for ln in out.splitlines() if "ERROR" in ln or "error" in ln]
+        # LAMMPS's own message, not the flow's about a lost peer
+        errors = [ln for ln in out.splitlines() if ln.startswith("ERROR")]
         ok = code not in (None, 0) and errors and took < LIMIT
         report("coupled: %s = %s" % (name, value), ok, "exit %s after %.1f s; output:\n%s" % (code, took, out[-1500:]),
                " ".join(cmd))
-    return len(knobs)
+    # an input whose atoms have no radius: the bubbles' volume cannot be deposited
+    lmp_in = os.path.join(work, "in.atomic")
+    with open(lmp_in, "w") as f:
+        f.write("plugin load %s\nunits si\natom_style atomic\nboundary f f f\n"
+                "region box block 0 0.15 0 0.15 0 0.45\ncreate_box 1 box\n"
+                "create_atoms 1 random 20 1234 NULL\nmass 1 1e-6\ntimestep 2.5e-4\n"
+                "fix couple all bubble/couple substeps 10\nrun 100\n" % os.path.abspath(args.plugin))
+    cmd = ["mpirun", "--oversubscribe", "-np", "1", args.flow, os.path.join(case, "case-10mm.toml"),
+           "--set", "time.steps=10", "--set", 'output.directory="%s"' % os.path.join(work, "out"),
+           ":", "-np", "1", args.lmp, "-m", "1", "-in", lmp_in, "-log", "none"]
+    code, out, took = execute(cmd, work, limit=60)
+    ok = code not in (None, 0) and "use atom_style sphere" in out and took < LIMIT
+    report("coupled: atom_style atomic", ok, "exit %s after %.1f s; output:\n%s" % (code, took, out[-1500:]),
+           " ".join(cmd))
+    return len(knobs) + 1
 
 
 def main():
@@ -288,6 +304,7 @@ def main():
     ap.add_argument("--only", choices=("case", "lammps", "coupled"))
     args = ap.parse_args()
     args.flow = os.path.abspath(args.flow)
+    args.root = os.path.abspath(args.root)  # the runs start in a scratch directory
     total = 0
     with tempfile.TemporaryDirectory() as work:
         if args.only in (None, "case"):
