@@ -28,6 +28,7 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 namespace cpl = bubbly::coupler;
+namespace ckpt = bubbly::coupler::checkpoint;
 
 #ifndef BUBBLY_VERSION
 #define BUBBLY_VERSION "unknown"
@@ -238,7 +239,6 @@ void FixBubbleCouple::start() {
     }
   }
   bubbles_out_ = bubbles_out_ && !selftest_ && !flow.output_directory.empty();
-  namespace ckpt = bubbly::coupler::checkpoint;
   // a continued run checks the pair's LAMMPS half it started from (read_restart has read it)
   if (comm->me == 0 && block_ > 0 && !flow.output_directory.empty()) {
     const std::string half = ckpt::file(flow.output_directory, ckpt::Half::lammps, long(block_));
@@ -276,7 +276,6 @@ void FixBubbleCouple::start() {
 }
 
 void FixBubbleCouple::start_checkpoints(long every, const std::string &directory) {
-  namespace ckpt = bubbly::coupler::checkpoint;
   if (directory.empty())
     error->all(FLERR, "fix bubble/couple: the case writes checkpoints but names no output "
                       "directory for them");
@@ -306,29 +305,26 @@ void FixBubbleCouple::finish_checkpoint() {
   // LAMMPS writes a restart file after the end_of_step of its timestep: complete by the next
   // end_of_step, or at the end of the run
   if (pending_restart_ < 0 || output->last_restart != pending_restart_) return;
-  namespace ckpt = bubbly::coupler::checkpoint;
   if (comm->me == 0) {
     const long step = long(pending_restart_ / substeps_);
+    const std::string complete = ckpt::file(checkpoint_dir_, ckpt::Half::lammps, step);
     const std::string partial = ckpt::lammps_partial(checkpoint_dir_, pending_restart_);
     // the checksum first: a half under its final name always has one
     try {
-      bubbly::coupler::write_text_file(
-          ckpt::file(checkpoint_dir_, ckpt::Half::lammps, step) + ".sum",
-          ckpt::checksum_text(partial) + "\n");
+      cpl::write_text_file(complete + ".sum", ckpt::checksum_text(partial) + "\n");
     } catch (const std::exception &e) {
       error->one(FLERR, fmt::format("fix bubble/couple: the checkpoint of flow step {}: {}", step,
                                     e.what()));
     }
     std::error_code ec;
-    std::filesystem::rename(partial, ckpt::file(checkpoint_dir_, ckpt::Half::lammps, step), ec);
+    std::filesystem::rename(partial, complete, ec);
     if (ec)
       error->one(FLERR, fmt::format("fix bubble/couple: cannot rename the restart file of flow "
                                     "step {} to {}: {}",
-                                    step, ckpt::file(checkpoint_dir_, ckpt::Half::lammps, step),
-                                    ec.message()));
+                                    step, complete, ec.message()));
     ckpt::prune(checkpoint_dir_, ckpt::Half::lammps, true);
     utils::logmesg(lmp, fmt::format("fix bubble/couple: checkpoint {} at flow step {}\n",
-                                    ckpt::file(checkpoint_dir_, ckpt::Half::lammps, step), step));
+                                    complete, step));
   }
   pending_restart_ = -1;
 }

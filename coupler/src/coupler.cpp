@@ -17,6 +17,8 @@ constexpr int kTagMeet = 2;
 constexpr int kTagFields = 3;
 constexpr int kTagDeposits = 4;
 constexpr int kMaxHandshakeBytes = 1 << 16;
+// the particles' entry in the peer search of a program that ends without coupling (decline)
+constexpr int kDeclined = -1;
 
 const char *side_name(Side s) {
   return s == Side::flow ? "bubbly-flow" : "LAMMPS";
@@ -85,10 +87,7 @@ void Coupler::wait_all(std::vector<MPI_Request> &requests, const char *what, boo
 }
 
 void Coupler::decline(double wait_seconds) {
-  int world_rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &world_rank);
-  // the particles' entry of the peer search, -1: "ended without coupling" (coupler ctor)
-  int mine[2] = {INT_MAX, -1};
+  int mine[2] = {INT_MAX, kDeclined};  // the flow's constructor reads it
   int leaders[2] = {INT_MAX, INT_MAX};
   MPI_Request req = MPI_REQUEST_NULL;
   MPI_Iallreduce(mine, leaders, 2, MPI_INT, MPI_MIN, MPI_COMM_WORLD, &req);
@@ -116,7 +115,7 @@ Coupler::Coupler(MPI_Comm local, Side side, double watchdog_seconds, bool adapti
   MPI_Iallreduce(mine, leaders, 2, MPI_INT, MPI_MIN, MPI_COMM_WORLD, &req[0]);
   wait_all(req, "the other program to start coupling (is fix bubble/couple in the LAMMPS input?)");
   const int remote_leader = leaders[side == Side::flow ? 1 : 0];
-  if (remote_leader == -1)
+  if (remote_leader == kDeclined)
     throw Error("LAMMPS ended its input without coupling: it has no fix bubble/couple, or no "
                 "run after it (add 'fix ID all bubble/couple substeps N' and a run)");
   if (remote_leader == INT_MAX)
