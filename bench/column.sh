@@ -12,11 +12,10 @@ shift 2 || true
 layouts=("$@")
 [ "${#layouts[@]}" -gt 0 ] || layouts=(1:1 2:2 1:2 2:1)
 case "$size" in
-  small) toml="$root/cases/bubble-column-t1/case-10mm.toml" dt=5e-4 ;;
-  full) toml="$root/cases/bubble-column-t1/case.toml" dt=2.5e-4 ;;
+  small) toml="$root/cases/bubble-column-t1/case-10mm.toml" ;;
+  full) toml="$root/cases/bubble-column-t1/case.toml" ;;
+  *) echo "usage: $0 [small|full] [flow steps] [layouts...]" >&2; exit 2 ;;
 esac
-lmp="$(cat "$root/build/lammps-executable")"
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_mpi_yield_when_idle=1
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cd "$work"
@@ -24,14 +23,10 @@ echo "bench/column.sh: T1 column ($size), $steps flow steps from the start, $(np
 printf "%-6s %8s | %8s %8s %8s %8s | %8s %8s %8s %8s | %7s\n" layout wall flow: mom press other \
   "DSMC" "forces" "deposit" "exch.wait" bubbles
 for layout in "${layouts[@]}"; do
-  A="${layout%%:*}"
-  B="${layout##*:}"
   start=$(date +%s.%N)
-  mpirun --oversubscribe -np "$A" "$root/build/flow/bubbly-flow" "$toml" --set "time.steps=$steps" \
-    --set "output.directory=\"$work/out\"" --set output.every=0 --set output.checkpoint_every=0 \
-    --set output.average_from=-1 --set "output.progress_every=$steps" \
-    : -np "$B" "$lmp" -m 1 -in "$root/cases/bubble-column-t1/in.column" -var plugin "$root/build/bubblyplugin.so" \
-    -var dt "$dt" -var steps $((steps * 10)) -log "$work/log.lammps" >"$work/run.log" 2>&1
+  "$root/scripts/bubbly" run "$toml" --layout "$layout" --steps "$steps" --out "$work" --no-build --no-post \
+    --quiet --set output.every=0 --set output.checkpoint_every=0 --set output.average_from=-1 \
+    --set "output.progress_every=$steps" >/dev/null
   end=$(date +%s.%N)
   python3 - "$layout" "$steps" "$start" "$end" "$work/run.log" "$work/log.lammps" <<'PY'
 import re, sys
@@ -59,4 +54,4 @@ PY
 done
 echo "flow: bubbly-flow's timers on its rank 0 (momentum, pressure: operator refresh + solve, halo + projection); DSMC, forces (interpolation,"
 echo "closures, integration, reaction), deposit (filter) and exch.wait (sending + waiting for the flow): the"
-echo "slowest LAMMPS rank. wall includes start-up."
+echo "slowest LAMMPS rank. wall includes start-up. Each run: scripts/bubbly run CASE --layout A:B --steps N."

@@ -11,7 +11,6 @@ steps="${1:-100}"
 shift || true
 layouts=("$@")
 [ "${#layouts[@]}" -gt 0 ] || layouts=(1:1 2:2)
-lmp="$(cat "$root/build/lammps-executable")"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cat >"$work/case.toml" <<TOML
@@ -22,12 +21,14 @@ cells = [64, 64, 64]
 [time]
 dt = 1.0e-3
 steps = $steps
+[launch]
+lammps = "in.bench"
 [coupling]
 substeps = 1
 halo = 2
 TOML
 cat >"$work/in.bench" <<LMP
-plugin load $root/build/bubblyplugin.so
+plugin load \${plugin}
 units si
 atom_style sphere
 boundary f f f
@@ -35,18 +36,15 @@ region box block 0 0.32 0 0.32 0 0.32
 create_box 1 box
 create_atoms 1 random 64 1234 NULL
 set type 1 diameter 0.004 density 1.0
-timestep 1.0e-3
-fix cpl all bubble/couple substeps 1 watchdog 120
+fix cpl all bubble/couple watchdog 120
 thermo 0
-run $steps
+run \${bubbly_end}
 LMP
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_mpi_yield_when_idle=1
 printf '%-8s %14s %16s %16s %14s\n' layout "us/exchange" "MB to LAMMPS" "MB back" "MB/s"
 for layout in "${layouts[@]}"; do
-  A="${layout%%:*}"
-  B="${layout##*:}"
-  line=$(cd "$work" && mpirun --oversubscribe -np "$A" "$root/build/flow/bubbly-flow" case.toml \
-    : -np "$B" "$lmp" -m 1 -in in.bench -log none -screen none 2>&1 | grep '^coupling:')
+  "$root/scripts/bubbly" run "$work/case.toml" --layout "$layout" --out "$work/out" --no-build --quiet \
+    >/dev/null
+  line=$(grep '^coupling:' "$work/out/run.log")
   us=$(sed -E 's/.* ([0-9.]+) us per exchange.*/\1/' <<<"$line")
   out=$(sed -E 's/.* ([0-9.]+) MB to LAMMPS.*/\1/' <<<"$line")
   back=$(sed -E 's/.* ([0-9.]+) MB back.*/\1/' <<<"$line")

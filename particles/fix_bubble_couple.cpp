@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "bubbly/coupler/checkpoint.h"
+#include "bubbly/coupler/contract.h"
 #include "bubbly/coupler/text_file.h"
 #include "atom.h"
 #include "comm.h"
@@ -17,12 +18,14 @@
 #include "error.h"
 #include "filter/polynomial_filter.h"
 #include "fix_bubble_forces.h"
+#include "input.h"
 #include "lammps.h"
 #include "modify.h"
 #include "neighbor.h"
 #include "output.h"
 #include "update.h"
 #include "utils.h"
+#include "variable.h"
 #include "version.h"
 
 using namespace LAMMPS_NS;
@@ -35,10 +38,10 @@ namespace ckpt = bubbly::coupler::checkpoint;
 #endif
 
 FixBubbleCouple::FixBubbleCouple(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, narg, arg) {
-  // fix ID group bubble/couple substeps N [watchdog s] [selftest yes|no]
+  // fix ID group bubble/couple [substeps N] [watchdog s] [selftest yes|no]
   //     [fields_out "name:c ..."] [fields_in "name:c ..."] [filter n] [bubbles_out yes|no]
-  fields_out_ = {{"u", 3}, {"grad_p", 3}, {"DuDt", 3}, {"vorticity", 3}, {"eps_l", 1}};
-  fields_in_ = {{"bubble_volume", 1}, {"phi", 3}};
+  fields_out_ = cpl::contract::default_fields_out();
+  fields_in_ = cpl::contract::default_fields_in();
   auto field_list = [&](const char *keyword, const char *text) {
     std::vector<cpl::FieldSpec> v;
     for (const auto &item : utils::split_words(text)) {
@@ -95,26 +98,36 @@ FixBubbleCouple::FixBubbleCouple(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
     }
     iarg += 2;
   }
-  if (substeps_ == 0)
-    error->all(FLERR, "Illegal fix bubble/couple command: substeps N is required");
-  if (selftest_ && cpl::total_components(fields_in_) < 4)
-    error->all(FLERR, "Fix bubble/couple selftest deposits 4 components; fields_in lists fewer");
+  if (selftest_ && cpl::total_components(fields_in_) < cpl::contract::kSelftestDeposits)
+    error->all(FLERR, fmt::format("Fix bubble/couple selftest deposits {} components; fields_in "
+                                  "lists fewer",
+                                  cpl::contract::kSelftestDeposits));
   if (lmp->cscomm == MPI_COMM_NULL || lmp->cscomm == 0)
     error->all(FLERR,
                "Fix bubble/couple needs LAMMPS started beside bubbly-flow: "
                "mpirun -np A bubbly-flow case.toml : -np B lmp -m 1 -in in.bubbles");
   if (!selftest_) {
-    int offset = 0;
-    for (const auto &f : fields_in_) {
-      if (f.name == "bubble_volume" && f.components == 1) volume_component_ = offset;
-      if (f.name == "phi" && f.components == 3) force_component_ = offset;
-      offset += f.components;
-    }
+    volume_component_ = cpl::contract::component_offset(fields_in_, cpl::contract::kBubbleVolume);
+    force_component_ = cpl::contract::component_offset(fields_in_, cpl::contract::kLiquidForce);
     if (volume_component_ < 0 || force_component_ < 0)
-      error->all(FLERR,
-                 "Illegal fix bubble/couple fields_in: the bubbles deposit "
-                 "'bubble_volume:1' and 'phi:3'; list both");
+      error->all(FLERR, fmt::format("Illegal fix bubble/couple fields_in: the bubbles deposit '{}'; "
+                                    "list both",
+                                    cpl::format_fields({cpl::contract::kBubbleVolume,
+                                                        cpl::contract::kLiquidForce})));
   }
+  // one bubbly-flow per job, one handshake with it: a second coupling would wait for a peer
+  // that never comes
+  for (int f = 0; f < modify->nfix; ++f)
+    if (strcmp(modify->fix[f]->style, "bubble/couple") == 0)
+      error->all(FLERR, fmt::format("Fix bubble/couple {}: fix {} is a bubble/couple too; an input "
+                                    "couples to one bubbly-flow through one fix bubble/couple",
+                                    id, modify->fix[f]->id));
+  if (joined_)
+    error->all(FLERR, fmt::format("Fix bubble/couple {}: this LAMMPS has coupled to bubbly-flow "
+                                  "already (an earlier fix bubble/couple); a job couples once",
+                                  id));
+  // the case's time steps and run length are known from here on (later commands use them)
+  handshake();
   nevery = substeps_;
   // re-neighbour on the checkpoint steps, as LAMMPS does on its restart steps: atoms are then
   // inside their sub-domains and a continued run re-neighbours where the straight one did
@@ -146,12 +159,6 @@ void FixBubbleCouple::init() {
     error->all(FLERR, fmt::format("Fix bubble/couple requires 'units si' (this input has units {})",
                                   update->unit_style));
   if (domain->dimension != 3) error->all(FLERR, "Fix bubble/couple requires a 3d simulation");
-  // one bubbly-flow per job: a second coupling would wait for a peer that never comes
-  for (int f = 0; f < modify->nfix; ++f)
-    if (modify->fix[f] != this && strcmp(modify->fix[f]->style, "bubble/couple") == 0)
-      error->all(FLERR, fmt::format("Fix bubble/couple {}: fix {} is a bubble/couple too; an input "
-                                    "couples to one bubbly-flow through one fix bubble/couple",
-                                    id, modify->fix[f]->id));
   if (domain->triclinic) error->all(FLERR, "Fix bubble/couple requires an orthogonal box");
   // the deposits are the bubbles' volumes: without radii there is nothing to deposit
   if (!selftest_ && !atom->radius_flag)
@@ -180,49 +187,77 @@ cpl::IndexBox FixBubbleCouple::my_cell_box() const {
   return grid_.cells_touching(lo, hi, halo_);
 }
 
-void FixBubbleCouple::start() {
+void FixBubbleCouple::handshake() {
   cpl::Handshake mine;
   mine.program = fmt::format("LAMMPS ({}) bubblyplugin {}", LAMMPS_VERSION, BUBBLY_VERSION);
   mine.ranks = comm->nprocs;
+  if (!domain->box_exist)
+    error->all(FLERR, "Fix bubble/couple command before the simulation box is defined");
   for (int d = 0; d < 3; ++d) {
     mine.domain_lo[d] = domain->boxlo[d];
     mine.domain_hi[d] = domain->boxhi[d];
   }
-  mine.dt_bub = update->dt;
+  // the time steps come from the case (dt_bub = dt_flow / N_i); what the input states itself
+  // (fix bubble/couple substeps, a timestep command) must agree. A restart file's step is the
+  // case's it was written with, not a statement (read_restart keeps dt_default).
+  mine.dt_bub = update->dt_default ? 0.0 : update->dt;
   mine.substeps = substeps_;
   mine.units = update->unit_style;
   mine.fields_out = fields_out_;
   mine.fields_in = fields_in_;
   mine.selftest = selftest_;
-  // what the bubble forces on this coupling state of the liquid, for the handshake to compare
-  forces_.clear();
-  for (int f = 0; f < modify->nfix; ++f)
-    if (auto *forces = dynamic_cast<FixBubbleForces *>(modify->fix[f]))
-      if (forces->couple() == this) forces_.push_back(forces);
-  for (const FixBubbleForces *forces : forces_) {
-    double rho = 0, mu = 0;
-    std::array<double, 3> g{0, 0, 0};
-    bool g_stated = false;
-    forces->stated_liquid(rho, mu, g, g_stated);
-    if (rho > 0) mine.liquid_density = rho;
-    if (mu > 0) mine.liquid_viscosity = mu;
-    if (g_stated) mine.gravity = g, mine.gravity_stated = true;
-  }
-  // a run read from a restart file resumes after flow step ntimestep / N_i
-  block_ = update->ntimestep / substeps_;
-  mine.first_step = long(block_);
-  cpl::Handshake flow;
+  // a run read from a restart file resumes at its timestep (N_i x the flow's)
+  mine.first_bubble_step = long(update->ntimestep);
   joined_ = true;
   try {
     coupler_ = std::make_unique<cpl::Coupler>(world, cpl::Side::particles, watchdog_,
                                              !watchdog_stated_);
-    flow = coupler_->handshake(mine);
+    flow_ = coupler_->handshake(mine);
   } catch (const cpl::HandshakeError &) {
     error->all(FLERR,
                "fix bubble/couple: the start-up handshake with bubbly-flow failed (see above)");
   } catch (const cpl::Error &e) {
     fail(e);
   }
+  substeps_ = flow_.substeps;
+  if (update->dt_default) {
+    update->dt = cpl::bubble_step(flow_);
+    update->dt_default = 0;
+  }
+  block_ = update->ntimestep / substeps_;
+  // the case's numbers for the rest of the input: bubbly_substeps (N_i), bubbly_timestep
+  // (dt_bub, s), bubbly_end (the timestep at which the case ends: run ${bubbly_end} upto) and
+  // bubbly_progress (timesteps between the flow's progress lines: thermo ${bubbly_progress})
+  const bigint end = bigint(flow_.steps) * substeps_;
+  const bigint progress = bigint(std::max(1L, flow_.progress_every)) * substeps_;
+  input->variable->set(fmt::format("bubbly_substeps string {}", substeps_));
+  input->variable->set(fmt::format("bubbly_timestep string {:.17g}", update->dt));
+  input->variable->set(fmt::format("bubbly_end string {}", end));
+  input->variable->set(fmt::format("bubbly_progress string {}", progress));
+  if (comm->me == 0)
+    utils::logmesg(lmp, fmt::format("fix bubble/couple: the case runs {} flow steps of {} s, "
+                                    "{} bubble steps each: timestep {} s, bubbly_end {}\n",
+                                    flow_.steps, flow_.dt_flow, substeps_, update->dt, end));
+}
+
+void FixBubbleCouple::start() {
+  const cpl::Handshake &flow = flow_;
+  // what the bubble forces on this coupling state of the liquid: the case's, or the same
+  forces_.clear();
+  for (int f = 0; f < modify->nfix; ++f)
+    if (auto *forces = dynamic_cast<FixBubbleForces *>(modify->fix[f]))
+      if (forces->couple() == this) forces_.push_back(forces);
+  for (const FixBubbleForces *forces : forces_) {
+    cpl::Handshake stated;
+    forces->stated_liquid(stated.liquid_density, stated.liquid_viscosity, stated.gravity,
+                          stated.gravity_stated);
+    const std::string wrong = cpl::compare_liquid(flow, stated);
+    if (!wrong.empty())
+      error->all(FLERR, fmt::format("fix bubble/couple: fix {} states another liquid than the "
+                                    "case:\n{}",
+                                    forces->id, wrong));
+  }
+  started_ = true;
   // the liquid is stated once, in the case file: the bubble forces on this coupling take it
   for (FixBubbleForces *forces : forces_)
     forces->adopt_liquid(flow.liquid_density, flow.liquid_viscosity, flow.gravity);
@@ -257,15 +292,10 @@ void FixBubbleCouple::start() {
   for (int d = 0; d < 3; ++d)
     grid_.spacing[d] = (flow.domain_hi[d] - flow.domain_lo[d]) / flow.cells[d];
   halo_ = flow.halo;
-  const double hmin = std::min({grid_.spacing[0], grid_.spacing[1], grid_.spacing[2]});
-  const double hmax = std::max({grid_.spacing[0], grid_.spacing[1], grid_.spacing[2]});
-  if (filter_width_ == 0) filter_width_ = 1.5 * hmax;
+  if (filter_width_ == 0) filter_width_ = cpl::contract::default_filter_width(grid_.spacing);
   // (the self-test deposits into the atom's own cell and uses no filter)
-  if (!selftest_ && (filter_width_ > halo_ * hmin || filter_width_ > 15 * hmin))
-    error->all(FLERR, fmt::format("Fix bubble/couple: the filter half-width {} m reaches beyond "
-                                  "the coupling halo of {} cells x {} m; raise [coupling] halo in "
-                                  "the case file or lower 'filter' (at most 15 cells)",
-                                  filter_width_, halo_, hmin));
+  const std::string misfit = cpl::contract::filter_misfit(filter_width_, halo_, grid_.spacing);
+  if (!selftest_ && !misfit.empty()) error->all(FLERR, "Fix bubble/couple: " + misfit);
   if (comm->me == 0)
     utils::logmesg(
         lmp, fmt::format("fix bubble/couple: coupled to {} on {} rank(s): grid {}x{}x{}, "
@@ -403,7 +433,7 @@ void FixBubbleCouple::setup(int /*vflag*/) {
     error->all(FLERR, fmt::format("Fix bubble/couple: a run must start and end on a multiple of "
                                   "substeps {} (this run goes from step {} to {})",
                                   substeps_, update->ntimestep, update->laststep));
-  if (!coupler_) {
+  if (!started_) {
     start();
     rebuild();
     receive_fields();
@@ -541,12 +571,7 @@ void FixBubbleCouple::deposit_selftest() {
 }
 
 int FixBubbleCouple::field_offset(const std::string &name) const {
-  int offset = 0;
-  for (const auto &f : fields_out_) {
-    if (f.name == name) return offset;
-    offset += f.components;
-  }
-  return -1;
+  return cpl::contract::component_offset(fields_out_, name);
 }
 
 void FixBubbleCouple::stencil(const double x[3], Stencil &st) const {

@@ -47,7 +47,7 @@ class FixBubbleCouple : public Fix {
   // adds a force on the liquid (N, already weighted by dt_bub / dt_flow) at x to this flow
   // step's phi deposit, spread by the filter
   void add_liquid_force(const double x[3], const double f[3]);
-  bool coupled() const { return coupler_ != nullptr; }
+  bool coupled() const { return started_; }  // the fields have arrived
   // some fix bubble/couple of this process has joined the search for bubbly-flow (the plugin
   // tells a waiting flow at unload when none did: bubblyplugin.cpp)
   static bool joined_coupling() { return joined_; }
@@ -64,6 +64,12 @@ class FixBubbleCouple : public Fix {
   std::unique_ptr<bubbly::output::BubbleSeries> series_;
   long output_every_ = 0, flow_steps_ = 0;
   double flow_time_ = 0, dt_flow_ = 0;  // the flow's clock, added up as it adds it up
+  // the start-up handshake, at the fix command: the case's time steps and run length (set
+  // as LAMMPS's timestep and as variables for the rest of the input); start() at the first
+  // run's setup: the liquid check, the output and checkpoints, the map of cells
+  void handshake();
+  bubbly::coupler::Handshake flow_;  // what bubbly-flow stated
+  bool started_ = false;
   void start();
   // the LAMMPS half of the coupled checkpoint pair (coupler/checkpoint.h): LAMMPS's restart
   // output writes it at the flow's checkpoint steps, complete files get their final name

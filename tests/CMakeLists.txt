@@ -251,7 +251,7 @@ add_test(NAME coupling_single_bubble
                  --steps 250 --layouts 1:1 8:3)
 set_tests_properties(coupling_single_bubble PROPERTIES LABELS "mpi;regression" TIMEOUT 1800)
 # the liquid is stated once (the case file): a LAMMPS input that restates it differently stops
-# both programs at the handshake, naming both values
+# both programs at the first run, naming both values
 add_test(NAME coupling_failure_liquid_mismatch
          COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/single_bubble.py --liquid-mismatch
                  --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
@@ -286,16 +286,16 @@ set_tests_properties(coupling_checkpoint_crash PROPERTIES LABELS "mpi;failure" T
 # the sparger in coupled runs (1:1): the gas inserted equals Q t / V_b within 0.5%, the owed count
 # stays within one per nozzle, the last batch overlaps no bubble; T1 (10 mm, 2 s) and a patch of
 # 6 x 6 nozzles at T2's pitch and per-nozzle rate at 5 cm/s (cases/sparger-t2, 1 s)
-function(bubbly_coupled_sparger_check name case_dir toml lammps_in steps)
+function(bubbly_coupled_sparger_check name case_dir toml steps)
   add_test(NAME ${name}
            COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/sparger.py
                    --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
                    --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/${case_dir}
-                   --toml ${toml} --in ${lammps_in} --steps ${steps} --tolerance 0.005)
+                   --toml ${toml} --steps ${steps} --tolerance 0.005)
   set_tests_properties(${name} PROPERTIES LABELS "mpi;regression" TIMEOUT 600)
 endfunction()
-bubbly_coupled_sparger_check(coupling_sparger_t1 bubble-column-t1 case-10mm.toml in.column 400)
-bubbly_coupled_sparger_check(coupling_sparger_t2_rate sparger-t2 case.toml in.sparger-t2 200)
+bubbly_coupled_sparger_check(coupling_sparger_t1 bubble-column-t1 case-10mm.toml 400)
+bubbly_coupled_sparger_check(coupling_sparger_t2_rate sparger-t2 case.toml 200)
 
 # the sparger: flow rate, residence, gas balance, unique ids, no overlap, bitwise across layouts
 function(bubbly_sparger_check name)

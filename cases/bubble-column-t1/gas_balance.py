@@ -5,7 +5,7 @@ received into eps_l (its progress lines), at every flow step both logs report. W
 dense-region guard off (the default with [coupling] gas_pressure = "implicit") eps_l holds all
 of the gas: 1 - eps_l summed over the cells is the bubbles' volume.
 
-  gas_balance.py OUT_DIR    (run.log and log.lammps of cases/bubble-column-t1/run; for every
+  gas_balance.py OUT_DIR    (run.log and log.lammps of scripts/bubbly run cases/bubble-column-t1; for every
                              step: --set output.progress_every=1, which run passes to LAMMPS)
 
 Prints the steps compared, the largest relative differences, the guard's lines and the largest

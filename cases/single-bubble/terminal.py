@@ -4,8 +4,11 @@ CSV and prints the terminal velocity (mean v_z over the last 20% of the run) and
 balances: the impulse the liquid received against minus the interphase impulse on the bubble,
 and the gas volume on the grid against the bubble's volume.
 
+  terminal.py OUT_DIR                       (scripts/bubbly run cases/single-bubble: its
+                                            log.lammps and run.log, writes history.csv there)
   terminal.py log.lammps run.log history.csv
 """
+import os
 import re
 import sys
 
@@ -28,7 +31,10 @@ def history(log):
 
 
 def main():
-    log, run, csv = sys.argv[1:4]
+    if len(sys.argv) == 2:
+        log, run, csv = (os.path.join(sys.argv[1], f) for f in ("log.lammps", "run.log", "history.csv"))
+    else:
+        log, run, csv = sys.argv[1:4]
     rows = history(log)
     with open(csv, "w") as f:
         f.write("time_s,x_m,z_m,vz_m_per_s\n")

@@ -9,17 +9,7 @@
 namespace bubbly::coupler {
 namespace {
 
-// Shortest decimal form that reads back to the same double, for messages people read.
-std::string num(double x) {
-  for (int digits = 6; digits < 17; ++digits) {
-    std::ostringstream s;
-    s << std::setprecision(digits) << x;
-    if (std::stod(s.str()) == x) return s.str();
-  }
-  std::ostringstream s;
-  s << std::setprecision(17) << x;
-  return s.str();
-}
+std::string num(double x) { return shortest(x); }
 std::string vec3(const std::array<double, 3> &v) {
   return "(" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + ")";
 }
@@ -29,6 +19,17 @@ bool close(double a, double b, double scale) {
 }
 
 }  // namespace
+
+std::string shortest(double x) {
+  for (int digits = 6; digits < 17; ++digits) {
+    std::ostringstream s;
+    s << std::setprecision(digits) << x;
+    if (std::stod(s.str()) == x) return s.str();
+  }
+  std::ostringstream s;
+  s << std::setprecision(17) << x;
+  return s.str();
+}
 
 FieldSpec parse_field(const std::string &item) {
   FieldSpec f;
@@ -85,6 +86,7 @@ std::string Handshake::to_text() const {
   s << "fields_in " << format_fields(fields_in) << "\n";
   s << "selftest " << (selftest ? 1 : 0) << "\n";
   s << "first_step " << first_step << "\n";
+  s << "first_bubble_step " << first_bubble_step << "\n";
   s << "liquid_density " << liquid_density << "\n";
   s << "liquid_viscosity " << liquid_viscosity << "\n";
   s << "gravity " << gravity[0] << " " << gravity[1] << " " << gravity[2] << "\n";
@@ -94,6 +96,7 @@ std::string Handshake::to_text() const {
   s << "steps " << steps << "\n";
   s << "start_time " << start_time << "\n";
   s << "checkpoint_every " << checkpoint_every << "\n";
+  s << "progress_every " << progress_every << "\n";
   return s.str();
 }
 
@@ -145,6 +148,8 @@ Handshake Handshake::from_text(const std::string &text) {
       h.fields_in = fields();
     else if (key == "first_step")
       ls >> h.first_step;
+    else if (key == "first_bubble_step")
+      ls >> h.first_bubble_step;
     else if (key == "liquid_density")
       ls >> h.liquid_density;
     else if (key == "liquid_viscosity")
@@ -161,6 +166,8 @@ Handshake Handshake::from_text(const std::string &text) {
       ls >> h.start_time;
     else if (key == "checkpoint_every")
       ls >> h.checkpoint_every;
+    else if (key == "progress_every")
+      ls >> h.progress_every;
     else if (key == "gravity_stated") {
       int v = 0;
       ls >> v;
@@ -195,14 +202,17 @@ std::string compare_handshakes(const Handshake &f, const Handshake &p) {
     m << "  domain: " << fn << " has lo = " << vec3(f.domain_lo) << ", hi = " << vec3(f.domain_hi)
       << " ([domain] of the case file); " << pn << " has lo = " << vec3(p.domain_lo)
       << ", hi = " << vec3(p.domain_hi) << " (its simulation box)\n";
-  if (f.substeps != p.substeps)
+  // the input may leave both to the case (0); what it states must agree
+  const std::string taken = "; drop it from the input: fix bubble/couple takes the case's\n";
+  if (p.substeps != 0 && f.substeps != p.substeps)
     m << "  substeps N_i: " << fn << " has " << f.substeps << " ([coupling] substeps); " << pn
-      << " has " << p.substeps << " (fix bubble/couple substeps)\n";
-  else if (!close(f.dt_flow, f.substeps * p.dt_bub, f.dt_flow))
+      << " has " << p.substeps << " (fix bubble/couple substeps)" << taken;
+  else if (p.dt_bub != 0 && !close(f.dt_flow, f.substeps * p.dt_bub, f.dt_flow))
     m << "  time steps: dt_flow = N_i dt_bub must hold; " << fn
       << " has dt_flow = " << num(f.dt_flow) << " s ([time] dt) with N_i = " << f.substeps
       << ", so LAMMPS needs timestep " << num(f.dt_flow / f.substeps) << " s; " << pn
-      << " has timestep " << num(p.dt_bub) << " s\n";
+      << " has timestep " << num(p.dt_bub) << " s (its timestep command or restart file)"
+      << taken;
   if (f.units != p.units)
     m << "  units: " << fn << " uses '" << f.units << "'; " << pn << " uses '" << p.units
       << "' (use 'units si')\n";
@@ -212,11 +222,23 @@ std::string compare_handshakes(const Handshake &f, const Handshake &p) {
   if (!(f.fields_in == p.fields_in))
     m << "  fields particles -> flow: " << fn << " expects [" << format_fields(f.fields_in) << "]; "
       << pn << " sends [" << format_fields(p.fields_in) << "]\n";
-  if (f.first_step != p.first_step)
+  if (f.first_step * f.substeps != p.first_bubble_step)
     m << "  start: " << fn << " starts after flow step " << f.first_step
-      << (f.first_step > 0 ? " (its --restart checkpoint)" : "") << "; " << pn
-      << " starts after flow step " << p.first_step
-      << " (its timestep / substeps); restart both from the same coupled checkpoint\n";
+      << (f.first_step > 0 ? " (its --restart checkpoint)" : "") << ", bubble step "
+      << f.first_step * f.substeps << " with N_i = " << f.substeps << "; " << pn
+      << " starts at step " << p.first_bubble_step
+      << " (its restart file, or 0); restart both from the same coupled checkpoint\n";
+  m << compare_liquid(f, p);
+  if (f.selftest != p.selftest)
+    m << "  self-test mode: " << fn << " has " << (f.selftest ? "on" : "off") << "; " << pn
+      << " has " << (p.selftest ? "on" : "off") << "\n";
+  const std::string body = m.str();
+  return body.empty() ? std::string() : "coupling handshake failed:\n" + body;
+}
+
+std::string compare_liquid(const Handshake &f, const Handshake &p) {
+  std::ostringstream m;
+  const std::string fn = "bubbly-flow", pn = "LAMMPS";
   // the liquid is stated once, in the case file; an input that states it too must agree
   const std::string once = "; state it once: drop the keyword, the fix takes the case's value\n";
   if (p.liquid_density > 0 && !close(f.liquid_density, p.liquid_density, f.liquid_density))
@@ -234,11 +256,7 @@ std::string compare_handshakes(const Handshake &f, const Handshake &p) {
                             close(f.gravity[2], p.gravity[2], g)))
     m << "  gravity: " << fn << " has " << vec3(f.gravity) << " m/s^2 ([fluid] gravity); " << pn
       << " has " << vec3(p.gravity) << " (fix bubble/forces gravity)" << once;
-  if (f.selftest != p.selftest)
-    m << "  self-test mode: " << fn << " has " << (f.selftest ? "on" : "off") << "; " << pn
-      << " has " << (p.selftest ? "on" : "off") << "\n";
-  const std::string body = m.str();
-  return body.empty() ? std::string() : "coupling handshake failed:\n" + body;
+  return m.str();
 }
 
 }  // namespace bubbly::coupler

@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
+#include <tuple>
+
+#include "bubbly/coupler/contract.h"
 
 namespace bubbly::flow {
 
@@ -390,6 +394,16 @@ Case read_case(const std::string &path, const std::vector<std::string> &override
   c.output.progress_every = in.integer("output", "progress_every", 1, Bounds::at_least(1),
                                        "steps between progress lines");
 
+  // the launcher's: files beside the case file, which --check finds before a job starts
+  for (auto [key, target, meaning] :
+       {std::tuple{"lammps", &c.launch.lammps, "the LAMMPS input of the coupled run"},
+        std::tuple{"post", &c.launch.post, "post-processing script, run on the output"}}) {
+    *target = in.text("launch", key, "", meaning);
+    if (target->empty()) continue;
+    const auto file = std::filesystem::path(path).parent_path() / *target;
+    if (!std::filesystem::is_regular_file(file))
+      in.fail("launch", key, "no file " + file.string() + " (paths are relative to the case file)");
+  }
   c.coupling.substeps = int(
       in.integer("coupling", "substeps", 20, {1.0, 1e6, false}, "bubble steps per flow step N_i"));
   c.coupling.halo = int(in.integer("coupling", "halo", 2, {0.0, 64.0, false},
@@ -410,11 +424,16 @@ Case read_case(const std::string &path, const std::vector<std::string> &override
     if (v.empty()) in.fail("coupling", key, "needs at least one field");
     return v;
   };
-  c.coupling.fields_out =
-      fields("fields_out", {"u:3", "grad_p:3", "DuDt:3", "vorticity:3", "eps_l:1"},
-             "cell fields sent to the bubbles, name:components");
-  c.coupling.fields_in =
-      fields("fields_in", {"bubble_volume:1", "phi:3"}, "cell fields received from the bubbles");
+  namespace contract = coupler::contract;
+  auto texts = [](const std::vector<coupler::FieldSpec> &v) {
+    std::vector<std::string> t;
+    for (const auto &f : v) t.push_back(f.name + ":" + std::to_string(f.components));
+    return t;
+  };
+  c.coupling.fields_out = fields("fields_out", texts(contract::default_fields_out()),
+                                 "cell fields sent to the bubbles, name:components");
+  c.coupling.fields_in = fields("fields_in", texts(contract::default_fields_in()),
+                                "cell fields received from the bubbles");
 
   // how the liquid takes the gas's share of the pressure gradient (docs/case-file.md, "Coupled
   // runs"): implicit (projection: stable at any gas fraction, no guard needed) or lagged
@@ -439,27 +458,25 @@ Case read_case(const std::string &path, const std::vector<std::string> &override
                                 "number of LAMMPS atoms, ids 1..atoms, for the exact totals");
   c.selftest.abort_at_step = in.integer("selftest", "abort_at_step", -1, Bounds::at_least(-1),
                                         "make the flow fail at this step (failure tests)");
-  if (c.selftest.enabled && coupler::total_components(c.coupling.fields_in) < 4)
-    in.fail("coupling", "fields_in", "the self-test deposits 4 components; list at least 4");
+  if (c.selftest.enabled &&
+      coupler::total_components(c.coupling.fields_in) < contract::kSelftestDeposits)
+    in.fail("coupling", "fields_in",
+            "the self-test deposits " + std::to_string(contract::kSelftestDeposits) +
+                " components; list at least " + std::to_string(contract::kSelftestDeposits));
   if (!c.selftest.enabled) {
     // the fields bubbly-flow can compute, and the deposits it understands
-    const std::vector<std::pair<std::string, int>> known{
-        {"u", 3}, {"grad_p", 3}, {"DuDt", 3}, {"vorticity", 3}, {"eps_l", 1}, {"p", 1}};
-    for (const auto &f : c.coupling.fields_out) {
-      bool ok = false;
-      for (const auto &k : known) ok = ok || (k.first == f.name && k.second == f.components);
-      if (!ok)
+    const auto known = contract::flow_fields();
+    for (const auto &f : c.coupling.fields_out)
+      if (contract::component_offset(known, f) < 0)
         in.fail("coupling", "fields_out",
                 "unknown field '" + f.name + ":" + std::to_string(f.components) +
-                    "'; bubbly-flow sends u:3 grad_p:3 DuDt:3 vorticity:3 eps_l:1 p:1");
-    }
-    bool volume = false, force = false;
-    for (const auto &f : c.coupling.fields_in) {
-      volume = volume || (f.name == "bubble_volume" && f.components == 1);
-      force = force || (f.name == "phi" && f.components == 3);
-    }
-    if (!volume || !force)
-      in.fail("coupling", "fields_in", "the bubbles deposit bubble_volume:1 and phi:3; list both");
+                    "'; bubbly-flow sends " + coupler::format_fields(known));
+    if (contract::component_offset(c.coupling.fields_in, contract::kBubbleVolume) < 0 ||
+        contract::component_offset(c.coupling.fields_in, contract::kLiquidForce) < 0)
+      in.fail("coupling", "fields_in",
+              "the bubbles deposit " +
+                  coupler::format_fields({contract::kBubbleVolume, contract::kLiquidForce}) +
+                  "; list both");
   }
 
   in.reject_unknown();

@@ -66,6 +66,12 @@ struct Case {
     long checkpoint_every = 0;  // steps between checkpoints (0: none)
     double average_from = -1;   // time from which running averages are taken (< 0: never)
   } output;
+  // How scripts/bubbly runs the case coupled (bubbly-flow itself only checks it): the LAMMPS
+  // input and the post-processing script, paths relative to the case file ("" : none).
+  struct Launch {
+    std::string lammps;
+    std::string post;
+  } launch;
   struct Coupling {
     int substeps = 1;
     int halo = 1;

@@ -8,16 +8,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "bubbly/coupler/contract.h"
+
 namespace bubbly::flow {
 
 CouplingFields::CouplingFields(MPI_Comm comm, const Case &c, const IndexBox &own)
     : comm_(comm), c_(c), own_(own) {
-  int offset = 0;
-  for (const auto &f : c.coupling.fields_in) {
-    if (f.name == "bubble_volume" && f.components == 1) volume_component_ = offset;
-    if (f.name == "phi" && f.components == 3) force_component_ = offset;
-    offset += f.components;
-  }
+  volume_component_ = coupler::contract::component_offset(c.coupling.fields_in,
+                                                         coupler::contract::kBubbleVolume);
+  force_component_ = coupler::contract::component_offset(c.coupling.fields_in,
+                                                        coupler::contract::kLiquidForce);
 }
 
 void CouplingFields::fill(ProjectionSolver &s, coupler::CellArray &out) {

@@ -422,6 +422,7 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
     h.steps = c.steps;
     h.start_time = solver ? solver->time() : 0.0;
     h.checkpoint_every = solver && paired ? c.output.checkpoint_every : 0;
+    h.progress_every = c.output.progress_every;
     link->handshake(h);
     link->rebuild_map(mine);
   }

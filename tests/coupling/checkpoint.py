@@ -18,16 +18,15 @@ import subprocess
 import sys
 import tempfile
 
-from t1_runs import ENV, SUBSTEPS, column_command, compare_final, final_state, program_arguments, run
+from t1_runs import ENV, column_command, compare_final, final_state, program_arguments, run
 
 
-def coupled(args, work, steps, flow_extra, lammps_extra):
+def coupled(args, work, steps, sets, resume=False):
     # every run goes to 2N steps' output times: the fields at 2N come from the last
     n = args.steps
     return run(column_command(args, work, steps,
-                              ["--set", "output.every=%d" % (2 * n), "--set", "output.progress_every=%d" % n,
-                               "--set", "output.average_from=-1"] + flow_extra,
-                              lammps_extra + ["-var", "dump", "1"]), work)
+                              ["output.every=%d" % (2 * n), "output.progress_every=%d" % n,
+                               "output.average_from=-1"] + sets, ["dump=1"], resume), work)
 
 
 def main():
@@ -39,38 +38,34 @@ def main():
     with tempfile.TemporaryDirectory() as straight, tempfile.TemporaryDirectory() as split:
         # the uninterrupted run writes the same checkpoint (LAMMPS re-neighbours on the steps
         # it writes restart files, so the reference must write it too)
-        coupled(args, straight, 2 * n, ["--set", "output.checkpoint_every=%d" % n], [])
+        coupled(args, straight, 2 * n, ["output.checkpoint_every=%d" % n])
         ref_bubbles, ref_fields = final_state(straight, 2 * n)
         # first half: the flow writes its checkpoint at step n, LAMMPS its restart file there
-        coupled(args, split, n, ["--set", "output.checkpoint_every=%d" % n], [])
-        left = sorted(os.listdir(os.path.join(split, "out")))
+        coupled(args, split, n, ["output.checkpoint_every=%d" % n])
+        left = sorted(os.listdir(os.path.join(split, "fields")))
         pair = ["checkpoint_%d.h5" % n, "checkpoint_%d.lammps" % n]
         if not all(f in left for f in pair) or any(f.endswith(".part") for f in left):
             sys.exit("after the first half the output directory holds %s; expected the pair %s "
                      "and no partial file" % (left, pair))
         # a damaged copy of the pair: one flipped bit in LAMMPS's half is caught by its checksum
         damaged = os.path.join(split, "damaged")
-        shutil.copytree(os.path.join(split, "out"), os.path.join(damaged, "out"))
-        half = os.path.join(damaged, "out", "checkpoint_%d.lammps" % n)
+        shutil.copytree(os.path.join(split, "fields"), os.path.join(damaged, "fields"))
+        half = os.path.join(damaged, "fields", "checkpoint_%d.lammps" % n)
         with open(half, "r+b") as f:
             f.seek(os.path.getsize(half) // 2)
             byte = f.read(1)[0]
             f.seek(os.path.getsize(half) // 2)
             f.write(bytes([byte ^ 0x04]))
-        p = subprocess.run(column_command(args, damaged, 2 * n, ["--set", "output.checkpoint_every=%d" % n,
-                                                                 "--restart", "latest"],
-                                          ["-var", "resume", "1", "-var", "checkpoints",
-                                           os.path.join(damaged, "out")]),
+        p = subprocess.run(column_command(args, damaged, 2 * n, ["output.checkpoint_every=%d" % n], resume=True),
                            env=ENV, cwd=damaged, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                            timeout=300)
-        caught = p.returncode != 0 and "does not match its checksum" in p.stdout
+        caught = p.returncode != 0 and "does not match its checksum" in open(os.path.join(damaged, "run.log")).read()
         print("a flipped bit in checkpoint_%d.lammps: exit %d, %s" % (n, p.returncode, "refused by its checksum"
                                                                      if caught else "NOT CAUGHT (FAIL)"))
         if not caught:
             print(p.stdout[-2000:])
         # both programs find the pair by themselves
-        out = coupled(args, split, 2 * n, ["--set", "output.checkpoint_every=%d" % n, "--restart", "latest"],
-                      ["-var", "resume", "1", "-var", "checkpoints", os.path.join(split, "out")])
+        out = coupled(args, split, 2 * n, ["output.checkpoint_every=%d" % n], resume=True)
         if "restarted from" not in out:
             sys.exit("bubbly-flow did not restart")
         bubbles, fields = final_state(split, 2 * n)

@@ -28,13 +28,10 @@ from t1_runs import ENV, column_command, compare_final, final_state, program_arg
 
 
 def command(args, work, resume):
-    out = os.path.join(work, "out")
     n = args.steps
-    flow = ["--set", "output.every=%d" % n, "--set", "output.progress_every=%d" % n,
-            "--set", "output.average_from=-1", "--set", "output.checkpoint_every=1"]
-    return column_command(args, work, n, flow + (["--restart", "latest"] if resume else []),
-                          ["-var", "dump", "1", "-var", "resume", "1" if resume else "0",
-                           "-var", "checkpoints", out])
+    sets = ["output.every=%d" % n, "output.progress_every=%d" % n, "output.average_from=-1",
+            "output.checkpoint_every=1"]
+    return column_command(args, work, n, sets, ["dump=1"], resume)
 
 
 def pairs(out):
@@ -90,7 +87,7 @@ def main():
         run(command(args, straight, False), straight)
         per_run = time.time() - t0
         ref_bubbles, ref_fields = final_state(straight, args.steps)
-        out = os.path.join(crashed, "out")
+        out = os.path.join(crashed, "fields")
         resume = False
         for k in range(args.kills):
             # the kill comes after this run has written a pair of its own

@@ -18,15 +18,14 @@ same step and time with the bubbles the flow received.
 import argparse
 import os
 import re
-import subprocess
 import sys
 import tempfile
 
 import h5py
 import numpy as np
 
-ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMPI_MCA_mpi_yield_when_idle="1")
+from t1_runs import column_command, program_arguments, run
+
 REFERENCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "reference", "column.ref")
 # value: relative tolerance
 TOLERANCE = {"holdup_end": 0.03, "holdup_mean": 0.03, "inserted": 0.0, "in_column": 0.03,
@@ -35,39 +34,25 @@ TOLERANCE = {"holdup_end": 0.03, "holdup_mean": 0.03, "inserted": 0.0, "in_colum
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--flow", required=True)
-    ap.add_argument("--lmp", required=True)
-    ap.add_argument("--plugin", required=True)
-    ap.add_argument("--case-dir", required=True)
+    program_arguments(ap)
     ap.add_argument("--steps", type=int, default=500)
     ap.add_argument("--regenerate", action="store_true")
     args = ap.parse_args()
-    case = os.path.abspath(args.case_dir)
     with tempfile.TemporaryDirectory() as work:
-        cmd = ["mpirun", "--oversubscribe", "-np", "1", args.flow, os.path.join(case, "case-10mm.toml"),
-               "--set", "time.steps=%d" % args.steps, "--set", 'output.directory="%s"' % os.path.join(work, "out"),
-               "--set", "output.every=%d" % args.steps, "--set", "output.progress_every=20",
-               "--set", "output.checkpoint_every=0",
-               ":", "-np", "1", args.lmp, "-m", "1", "-in", os.path.join(case, "in.column"),
-               "-var", "plugin", os.path.abspath(args.plugin), "-var", "steps", str(10 * args.steps),
-               "-log", os.path.join(work, "log.lammps")]
-        p = subprocess.run(cmd, env=ENV, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                           timeout=3000)
-        if p.returncode != 0:
-            print(p.stdout[-3000:])
-            sys.exit("the coupled column failed: " + " ".join(cmd))
-        out = p.stdout
-        with h5py.File(os.path.join(work, "out", "fields_%06d.h5" % args.steps), "r") as h:
+        cmd = column_command(args, work, args.steps, ["output.every=%d" % args.steps, "output.progress_every=20",
+                                                      "output.checkpoint_every=0"])
+        out = run(cmd, work, "the coupled column")
+        with h5py.File(os.path.join(work, "fields", "fields_%06d.h5" % args.steps), "r") as h:
             w = np.array(h["w"])  # (z, y, x)
         lammps = open(os.path.join(work, "log.lammps")).read()
         # the bubbles' series beside the fields (ParaView opens both): same steps, same times
         series = {}
         for kind in ("fields", "bubbles"):
-            index = open(os.path.join(work, "out", kind + ".xmf")).read()
+            index = open(os.path.join(work, "fields", kind + ".xmf")).read()
             series[kind] = re.findall(r'<Grid Name="%s_(\d+)\.h5" GridType="Uniform">\n<Time Value="([^"]+)"' % kind,
                                       index)
-        with h5py.File(os.path.join(work, "out", "bubbles_%06d.h5" % args.steps), "r") as b, \
-                h5py.File(os.path.join(work, "out", "fields_%06d.h5" % args.steps), "r") as f:
+        with h5py.File(os.path.join(work, "fields", "bubbles_%06d.h5" % args.steps), "r") as b, \
+                h5py.File(os.path.join(work, "fields", "fields_%06d.h5" % args.steps), "r") as f:
             bubbles = {"time_same": float(b.attrs["time"][0]) == float(f.attrs["time"][0]),
                        "ids": np.array(b["id"]), "x": np.array(b["position"]), "d": np.array(b["diameter"])}
     volume = 0.15 * 0.15 * 0.45

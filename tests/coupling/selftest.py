@@ -23,6 +23,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REFERENCE = os.path.join(HERE, "reference", "selftest.ref")
+LAUNCHER = os.path.join(os.path.dirname(os.path.dirname(HERE)), "scripts", "bubbly")
 
 BOX_HI = (1.0, 1.2, 0.9)
 CELLS = (12, 10, 9)
@@ -62,6 +63,9 @@ cells = [{CELLS[0]}, {CELLS[1]}, {CELLS[2]}]
 [time]
 dt = {dt_flow!r}
 steps = {steps}
+
+[launch]
+lammps = "in.selftest"
 
 [coupling]
 substeps = {SUBSTEPS}
@@ -103,7 +107,8 @@ def write_lammps_input(path, plugin, style, balance, steps, dt_bub, fault, watch
     early = "velocity all create no-such-temperature 1\n" if fault == "lammps-error-start" else ""
     with open(path, "w") as f:
         f.write(f"""# coupling self-test, written by tests/coupling/selftest.py
-plugin load {plugin}
+variable plugin index {plugin}
+plugin load ${{plugin}}
 units si
 atom_style atomic
 atom_modify map array
@@ -166,9 +171,17 @@ def main():
                        args.balance, args.steps, dt_bub, args.fault, watchdog)
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_mpi_yield_when_idle="1", OMPI_MCA_rmaps_base_oversubscribe="1")
-    cmd = ["mpirun", "--oversubscribe", "-np", str(args.flow_ranks), os.path.abspath(args.flow), "case.toml",
-           ":", "-np", str(args.lammps_ranks), os.path.abspath(args.lmp), args.color_flag, "1", "-in", "in.selftest",
-           "-log", "none"]
+    if args.color_flag == "-m":
+        # as a user runs it: the launcher, which reads the case's [launch] and adds the plugin
+        cmd = [LAUNCHER, "run", os.path.join(work, "case.toml"), "--out", work,
+               "--layout", "%d:%d" % (args.flow_ranks, args.lammps_ranks), "--no-build", "--no-post", "--quiet",
+               "--flow", os.path.abspath(args.flow), "--lmp", os.path.abspath(args.lmp),
+               "--plugin", os.path.abspath(args.plugin)]
+    else:
+        # LAMMPS's long colour flag (our set-up's patch): the one job built here by hand
+        cmd = ["mpirun", "--oversubscribe", "-np", str(args.flow_ranks), os.path.abspath(args.flow), "case.toml",
+               ":", "-np", str(args.lammps_ranks), os.path.abspath(args.lmp), args.color_flag, "1",
+               "-in", "in.selftest", "-var", "plugin", os.path.abspath(args.plugin), "-log", "none"]
     print("layout %d:%d, LAMMPS %s, balance %s, fault %s" % (args.flow_ranks, args.lammps_ranks, args.style,
                                                            args.balance, args.fault))
     print("run:", " ".join(cmd), "(in %s)" % work)
@@ -184,6 +197,8 @@ def main():
         out, _ = proc.communicate()
         hung = True
     elapsed = time.time() - start
+    if args.color_flag == "-m" and os.path.exists(os.path.join(work, "run.log")):
+        out = open(os.path.join(work, "run.log"), errors="replace").read()  # both programs' output
     print(out)
     print("exit code %s after %.1f s" % (proc.returncode, elapsed))
     failures = []
@@ -242,7 +257,7 @@ def main():
             "lammps-short": [r"bubbly-flow: error on rank \d+: LAMMPS ended after 12 flow steps, but the case has 24"],
             "flow-short": [r"ERROR: Fix bubble/couple: bubbly-flow has finished after 24 flow steps, but this LAMMPS run"],
             "lammps-stall": [r"bubbly-flow: error on rank \d+: bubbly-flow rank \d+: no answer from LAMMPS for 5 s"],
-            "two-couplings": [r"ERROR: Fix bubble/couple cpl: fix cpl2 is a bubble/couple too"],
+            "two-couplings": [r"ERROR: Fix bubble/couple cpl2: fix cpl is a bubble/couple too"],
         }[args.fault]
         if proc.returncode == 0:
             failures.append("the job exited 0 although it should have failed")

@@ -20,7 +20,7 @@ import sys
 import tempfile
 import time
 
-from t1_runs import ENV, SUBSTEPS, program_arguments
+from t1_runs import ENV, launch_command, program_arguments
 
 FLOOR = 60.0   # coupler.h kAnswerFloor
 MARGIN = 30.0  # s: start-up, the abort's spread, a loaded machine
@@ -47,33 +47,25 @@ def nofix(args, work):
     with open(lmp_in, "w") as f:
         f.write("plugin load %s\nunits si\natom_style sphere\nregion box block 0 0.15 0 0.15 0 0.45\n"
                 "create_box 1 box\nrun 10\n" % os.path.abspath(args.plugin))
-    cmd = ["mpirun", "--oversubscribe", "-np", "1", args.flow,
-           os.path.join(os.path.abspath(args.case_dir), "case-10mm.toml"), "--set", "time.steps=20",
-           "--set", 'output.directory="%s"' % os.path.join(work, "out"),
-           ":", "-np", "2", args.lmp, "-m", "1", "-in", lmp_in, "-log", "none"]
+    cmd = launch_command(args, os.path.join(os.path.abspath(args.case_dir), "case-10mm.toml"), work, "1:2", 20,
+                         lammps_input=lmp_in)
     t0 = time.time()
     p = subprocess.run(cmd, env=ENV, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                        timeout=400)
     took = time.time() - t0
-    said = "LAMMPS ended its input without coupling" in p.stdout
+    log = open(os.path.join(work, "run.log")).read()
+    said = "LAMMPS ended its input without coupling" in log
     ok = p.returncode != 0 and said and took < 20
     print("input without fix bubble/couple: exit %d after %.1f s, %s: %s"
           % (p.returncode, took, "the flow said why" if said else "NO MESSAGE", "ok" if ok else "FAIL"))
     if not ok:
-        print(p.stdout[-2000:])
+        print(log[-2000:])
     return ok
 
 
 def stop(args, work, who):
-    case = os.path.abspath(args.case_dir)
-    out = os.path.join(work, "out")
-    steps = 5000
-    cmd = ["mpirun", "--oversubscribe", "-np", "1", args.flow, os.path.join(case, "case-10mm.toml"),
-           "--set", "time.steps=%d" % steps, "--set", 'output.directory="%s"' % out,
-           "--set", "output.every=0", "--set", "output.progress_every=20",
-           ":", "-np", "2", args.lmp, "-m", "1", "-in", os.path.join(case, "in.column"),
-           "-var", "plugin", os.path.abspath(args.plugin), "-var", "steps", str(SUBSTEPS * steps),
-           "-var", "thermo", "20", "-log", os.path.join(work, "log.lammps")]
+    cmd = launch_command(args, os.path.join(os.path.abspath(args.case_dir), "case-10mm.toml"), work, "1:2", 5000,
+                         ["output.every=0", "output.progress_every=20"])
     p = subprocess.Popen(cmd, env=ENV, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                          start_new_session=True)
     # let it run some exchanges, then stop one process of `who`
@@ -81,16 +73,18 @@ def stop(args, work, who):
     targets = children(p.pid, "bubbly-flow" if who == "flow" else "lmp")
     if p.poll() is not None or not targets:
         print("stop-%s: the run ended or its processes were not found before the stop" % who)
-        print(p.communicate()[0][-2000:])
+        p.communicate()
+        print(open(os.path.join(work, "run.log")).read()[-2000:])
         return False
     os.kill(targets[-1], signal.SIGSTOP)
     t0 = time.time()
     try:
-        text = p.communicate(timeout=FLOOR + MARGIN + 60)[0]
+        p.communicate(timeout=FLOOR + MARGIN + 60)
     except subprocess.TimeoutExpired:
         os.killpg(p.pid, signal.SIGKILL)
-        text = p.communicate()[0]
+        p.communicate()
     took = time.time() - t0
+    text = open(os.path.join(work, "run.log")).read()
     other = "LAMMPS" if who == "flow" else "bubbly-flow"
     said = "no answer from %s" % ("bubbly-flow" if who == "flow" else "LAMMPS") in text and "answers so far" in text
     ok = p.returncode not in (None, 0) and said and took < FLOOR + MARGIN

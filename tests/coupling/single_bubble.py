@@ -19,21 +19,15 @@ import sys
 import tempfile
 import time
 
-terminal = None  # cases/single-bubble/terminal.py, imported in main()
+from t1_runs import ENV, launch_command
 
-ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMPI_MCA_mpi_yield_when_idle="1")
+terminal = None  # cases/single-bubble/terminal.py, imported in main()
 TOMIYAMA = 0.236707
 
 
 def run(args, layout, integrator, work):
-    a, b = layout.split(":")
-    case = os.path.abspath(args.case_dir)
-    cmd = ["mpirun", "--oversubscribe", "-np", a, args.flow, os.path.join(case, "case.toml"),
-           "--set", "time.steps=%d" % args.steps, "--set", 'output.directory="%s"' % os.path.join(work, "out"),
-           "--set", "output.every=0", ":", "-np", b, args.lmp, "-m", "1", "-in", os.path.join(case, "in.single-bubble"),
-           "-var", "plugin", os.path.abspath(args.plugin), "-var", "integrator", integrator,
-           "-var", "steps", str(20 * args.steps), "-log", os.path.join(work, "log.lammps")]
+    case = os.path.join(os.path.abspath(args.case_dir), "case.toml")
+    cmd = launch_command(args, case, work, layout, args.steps, ["output.every=0"], ["integrator=" + integrator])
     t0 = time.time()
     p = subprocess.run(cmd, env=ENV, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                        timeout=1800)
@@ -42,7 +36,7 @@ def run(args, layout, integrator, work):
         sys.exit("the coupled run failed: " + " ".join(cmd))
     rows = terminal.history(os.path.join(work, "log.lammps"))
     m = re.search(r"coupling totals: impulse given to the liquid \((\S+), (\S+), (\S+)\) N s; gas volume on the "
-                  r"grid (\S+) m\^3", p.stdout)
+                  r"grid (\S+) m\^3", open(os.path.join(work, "run.log")).read())
     return rows, float(m.group(3)), float(m.group(4)), time.time() - t0
 
 
@@ -55,21 +49,21 @@ def liquid_mismatch(args):
         text = text.replace("bubble/forces surface_tension", "bubble/forces liquid_density 800 surface_tension")
         with open(os.path.join(work, "in.mismatch"), "w") as f:
             f.write(text)
-        cmd = ["mpirun", "--oversubscribe", "-np", "1", args.flow, os.path.join(case, "case.toml"),
-               "--set", "time.steps=2", "--set", 'output.directory="%s"' % os.path.join(work, "out"), ":",
-               "-np", "2", args.lmp, "-m", "1", "-in", os.path.join(work, "in.mismatch"),
-               "-var", "plugin", os.path.abspath(args.plugin), "-var", "steps", "40", "-log", "none"]
+        cmd = launch_command(args, os.path.join(case, "case.toml"), work, "1:2", 2,
+                             lammps_input=os.path.join(work, "in.mismatch"))
         t0 = time.time()
         p = subprocess.run(cmd, env=ENV, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                            timeout=120)
         wall = time.time() - t0
-    print(p.stdout[-1500:])
+        log = open(os.path.join(work, "run.log")).read()
+    print(log[-1500:])
     expect = "liquid density: bubbly-flow has 1000 kg/m^3 ([fluid] density); LAMMPS has 800"
     fails = []
     if p.returncode == 0:
         fails.append("the job exited 0")
-    if "bubbly-flow: coupling handshake failed" not in p.stdout or expect not in p.stdout:
-        fails.append("missing the handshake message '%s'" % expect)
+    # fix bubble/forces comes after fix bubble/couple: the liquid is compared at the first run
+    if "fix bubble/couple: fix forces states another liquid than the case" not in log or expect not in log:
+        fails.append("missing the message '%s'" % expect)
     if wall > 30:
         fails.append("took %.0f s (more than 30)" % wall)
     print("liquid_density 800 against the case's 1000: exit %d after %.1f s" % (p.returncode, wall))

@@ -25,8 +25,7 @@ import tomllib
 
 import numpy as np
 
-ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMPI_MCA_mpi_yield_when_idle="1")
+from t1_runs import ENV, launch_command, program_arguments
 
 
 def sparger_line(text):
@@ -37,41 +36,35 @@ def sparger_line(text):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--flow", required=True)
-    ap.add_argument("--lmp", required=True)
-    ap.add_argument("--plugin", required=True)
-    ap.add_argument("--case-dir", required=True)
-    ap.add_argument("--toml", required=True)
-    ap.add_argument("--in", dest="lammps_in", required=True)
+    program_arguments(ap)
+    ap.add_argument("--toml", required=True, help="the case file in --case-dir ([launch] names its LAMMPS input)")
     ap.add_argument("--steps", type=int, required=True, help="flow steps")
     ap.add_argument("--tolerance", type=float, default=0.005)
     args = ap.parse_args()
     case = os.path.abspath(args.case_dir)
-    toml_path, in_path = os.path.join(case, args.toml), os.path.join(case, args.lammps_in)
+    toml_path = os.path.join(case, args.toml)
     with open(toml_path, "rb") as f:
         cfg = tomllib.load(f)
+    args.lammps_in = cfg["launch"]["lammps"]
+    in_path = os.path.join(case, args.lammps_in)
     text = open(in_path).read()
     knobs = dict(re.findall(r"^variable (\w+) index (\S+)", text, re.M))
     line = sparger_line(text)
-    words = re.sub(r"\$\{(\w+)\}", lambda m: knobs[m.group(1)], line).split()
+    words = re.sub(r"\$\{(\w+)\}", lambda m: knobs.get(m.group(1), m.group(0)), line).split()
     value = lambda key, n=1: words[words.index(key) + 1:words.index(key) + 1 + n]
     d = float(value("diameter")[0])
     nozzles = int(value("square")[0]) ** 2
     vs = float(value("superficial")[0])
     release = [float(v) for v in value("velocity", 3)]
     lo, hi = cfg["domain"]["lo"], cfg["domain"]["hi"]
-    dt, substeps = cfg["time"]["dt"], cfg["coupling"]["substeps"]
+    dt = cfg["time"]["dt"]
     t = args.steps * dt
     vb = math.pi * d ** 3 / 6
     q = vs * (hi[0] - lo[0]) * (hi[1] - lo[1])
     requested = q * t / vb
     with tempfile.TemporaryDirectory() as work:
-        cmd = ["mpirun", "--oversubscribe", "-np", "1", args.flow, toml_path,
-               "--set", "time.steps=%d" % args.steps, "--set", 'output.directory="%s"' % os.path.join(work, "out"),
-               "--set", "output.every=%d" % args.steps, "--set", "output.checkpoint_every=0",
-               ":", "-np", "1", args.lmp, "-m", "1", "-in", in_path,
-               "-var", "plugin", os.path.abspath(args.plugin), "-var", "steps", str(substeps * args.steps),
-               "-var", "dump", "1", "-log", os.path.join(work, "log.lammps")]
+        cmd = launch_command(args, toml_path, work, "1:1", args.steps,
+                             ["output.every=%d" % args.steps, "output.checkpoint_every=0"], ["dump=1"])
         start = time.time()
         p = subprocess.run(cmd, env=ENV, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                            timeout=3000)

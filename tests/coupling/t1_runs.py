@@ -9,7 +9,9 @@ import numpy as np
 
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_mpi_yield_when_idle="1")
-SUBSTEPS = 10  # the case's coupling.substeps
+# the launcher every coupled case, bench and test starts its job with
+LAUNCHER = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                        "scripts", "bubbly")
 
 
 def program_arguments(ap):
@@ -20,34 +22,47 @@ def program_arguments(ap):
     ap.add_argument("--case-dir", required=True)
 
 
-def column_command(args, work, steps, flow_extra=(), lammps_extra=()):
-    """a coupled run of `steps` flow steps on 1:1 ranks, output in work/out; LAMMPS keeps the
-    first definition of an index variable, so its extras go first"""
-    case = os.path.abspath(args.case_dir)
-    return (["mpirun", "--oversubscribe", "-np", "1", os.path.abspath(args.flow),
-             os.path.join(case, "case-10mm.toml"), "--set", "time.steps=%d" % steps,
-             "--set", 'output.directory="%s"' % os.path.join(work, "out")] + list(flow_extra) +
-            [":", "-np", "1", args.lmp, "-m", "1", "-in", os.path.join(case, "in.column")] +
-            list(lammps_extra) + ["-var", "plugin", os.path.abspath(args.plugin),
-                                  "-var", "steps", str(SUBSTEPS * steps),
-                                  "-log", os.path.join(work, "log.lammps")])
+def launch_command(args, case_file, work, layout="1:1", steps=None, sets=(), variables=(), resume=False,
+                   lammps_input=None):
+    """scripts/bubbly run of a case with this build's programs: output in work (run.log,
+    log.lammps, fields/), no build, no post-processing, no progress line"""
+    cmd = [LAUNCHER, "run", case_file, "--out", work, "--layout", layout, "--no-build", "--no-post", "--quiet",
+           "--flow", os.path.abspath(args.flow), "--lmp", args.lmp, "--plugin", os.path.abspath(args.plugin)]
+    if steps is not None:
+        cmd += ["--steps", str(steps)]
+    for s in sets:
+        cmd += ["--set", s]
+    for v in variables:
+        cmd += ["--var", v]
+    if resume:
+        cmd.append("--resume")
+    if lammps_input:
+        cmd += ["--lammps-input", lammps_input]
+    return cmd
+
+
+def column_command(args, work, steps, sets=(), variables=(), resume=False):
+    """a coupled run of the 10 mm T1 column for `steps` flow steps on 1:1 ranks, output in work"""
+    return launch_command(args, os.path.join(os.path.abspath(args.case_dir), "case-10mm.toml"), work,
+                          steps=steps, sets=sets, variables=variables, resume=resume)
 
 
 def run(cmd, work, what="the coupled run"):
-    """runs to the end; on failure prints the output's tail and exits naming the command"""
+    """runs to the end and returns the job's output (work/run.log); on failure prints the
+    launcher's report and exits naming the command"""
     p = subprocess.run(cmd, env=ENV, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                        text=True, timeout=3000)
     if p.returncode != 0:
         print(p.stdout[-3000:])
         sys.exit(what + " failed: " + " ".join(cmd))
-    return p.stdout
+    return open(os.path.join(work, "run.log")).read()
 
 
 def final_state(work, steps):
     """the bubbles LAMMPS dumped (column.bubbles, dump 1) and the liquid at flow step `steps`"""
     with open(os.path.join(work, "column.bubbles")) as f:
         bubbles = f.read().splitlines()[9:]
-    with h5py.File(os.path.join(work, "out", "fields_%06d.h5" % steps), "r") as h:
+    with h5py.File(os.path.join(work, "fields", "fields_%06d.h5" % steps), "r") as h:
         fields = {k: np.array(h[k]) for k in ("u", "v", "w", "p", "eps_l")}
     return bubbles, fields
 

@@ -14,8 +14,10 @@ lammps:  mutations of the plugin's commands (fix bubble/inject, bubble/forces, b
          dsmc/bubble, bubble/couple, pair dsmc/bubble) in a small LAMMPS input run alone: a
          number made a word, nan or inf, a keyword without its value, an unknown keyword, a
          missing argument. Each must end non-zero with an ERROR naming the style.
-coupled: bad knobs of the T1 column's LAMMPS input in a coupled run: both programs must end
-         non-zero within seconds with LAMMPS's message, the default watchdog (300 s) unused.
+coupled: through the launcher (scripts/bubbly run): bad knobs of the T1 column's LAMMPS input,
+         inputs that restate the case's time steps otherwise, atoms without radii: both
+         programs must end non-zero within seconds with LAMMPS's message, the default watchdog
+         (300 s) unused; a knob the input lacks: the launcher's error, naming the knobs.
 
 Every input is printed when it fails, with the command that replays it.
 """
@@ -26,6 +28,9 @@ import subprocess
 import sys
 import tempfile
 import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "coupling"))
+from t1_runs import launch_command  # noqa: E402  (the launcher every coupled run starts with)
 
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_mpi_yield_when_idle="1")
@@ -261,38 +266,48 @@ def fuzz_lammps(args, work):
 
 # --- coupled ---------------------------------------------------------------------------------
 def fuzz_coupled(args, work):
+    """through the launcher, as a user runs them: each must end with LAMMPS's own ERROR (not
+    the flow's about a lost peer) well within the limit, or, for what the launcher itself can
+    see, with its error before any process starts"""
     case = os.path.join(args.root, "cases", "bubble-column-t1")
-    knobs = [("e", "1.5"), ("e", "abc"), ("vs", "-0.0049"), ("vs", "nan"), ("dt", "0"), ("swarm", "maybe"),
-             ("seed", "abc"), ("substeps", "7")]
-    print("coupled: %d bad knobs of the T1 column's in.column and an input without radii, default "
-          "watchdog" % len(knobs))
-    for name, value in knobs:
-        cmd = ["mpirun", "--oversubscribe", "-np", "1", args.flow, os.path.join(case, "case-10mm.toml"),
-               "--set", "time.steps=20", "--set", 'output.directory="%s"' % os.path.join(work, "out"),
-               ":", "-np", "1", args.lmp, "-m", "1", "-in", os.path.join(case, "in.column"),
-               "-var", name, value, "-var", "plugin", os.path.abspath(args.plugin), "-var", "steps", "200",
-               "-log", "none"]
-        code, out, took = execute(cmd, work, limit=60)
-        # LAMMPS's own message, not the flow's about a lost peer
-        errors = [ln for ln in out.splitlines() if ln.startswith("ERROR")]
-        ok = code not in (None, 0) and errors and took < LIMIT
-        report("coupled: %s = %s" % (name, value), ok, "exit %s after %.1f s; output:\n%s" % (code, took, out[-1500:]),
-               " ".join(cmd))
+    toml = os.path.join(case, "case-10mm.toml")
+    text = open(os.path.join(case, "in.column")).read()
+    knobs = [("e", "1.5"), ("e", "abc"), ("vs", "-0.0049"), ("vs", "nan"), ("swarm", "maybe"), ("seed", "abc")]
+    # the time steps are the case's: an input that states others
+    contract = [("timestep 1e-4 stated", text.replace("fix couple all bubble/couple", "timestep 1e-4\nfix couple all bubble/couple")),
+                ("substeps 7 stated", text.replace("fix couple all bubble/couple", "fix couple all bubble/couple substeps 7"))]
+    print("coupled: %d bad knobs of the T1 column's in.column, %d inputs that restate the case's time steps, "
+          "a knob it does not have, and an input without radii, default watchdog" % (len(knobs), len(contract)))
+    runs = [("coupled: %s = %s" % (name, value), ["%s=%s" % (name, value)], None) for name, value in knobs]
+    for n, (name, body) in enumerate(contract):
+        path = os.path.join(work, "in.contract%d" % n)
+        open(path, "w").write(body)
+        runs.append(("coupled: " + name, [], path))
     # an input whose atoms have no radius: the bubbles' volume cannot be deposited
     lmp_in = os.path.join(work, "in.atomic")
     with open(lmp_in, "w") as f:
-        f.write("plugin load %s\nunits si\natom_style atomic\nboundary f f f\n"
+        f.write("plugin load ${plugin}\nunits si\natom_style atomic\nboundary f f f\n"
                 "region box block 0 0.15 0 0.15 0 0.45\ncreate_box 1 box\n"
-                "create_atoms 1 random 20 1234 NULL\nmass 1 1e-6\ntimestep 2.5e-4\n"
-                "fix couple all bubble/couple substeps 10\nrun 100\n" % os.path.abspath(args.plugin))
-    cmd = ["mpirun", "--oversubscribe", "-np", "1", args.flow, os.path.join(case, "case-10mm.toml"),
-           "--set", "time.steps=10", "--set", 'output.directory="%s"' % os.path.join(work, "out"),
-           ":", "-np", "1", args.lmp, "-m", "1", "-in", lmp_in, "-log", "none"]
+                "create_atoms 1 random 20 1234 NULL\nmass 1 1e-6\n"
+                "fix couple all bubble/couple\nrun ${bubbly_end}\n")
+    runs.append(("coupled: atom_style atomic", [], lmp_in))
+    for name, variables, lammps_input in runs:
+        cmd = launch_command(args, toml, work, "1:1", 20, variables=variables, lammps_input=lammps_input)
+        code, out, took = execute(cmd, work, limit=60)
+        log = open(os.path.join(work, "run.log"), errors="replace").read()
+        errors = [ln for ln in log.splitlines() if ln.startswith("ERROR")]
+        ok = code not in (None, 0) and errors and took < LIMIT
+        if "atomic" in name:
+            ok = ok and "use atom_style sphere" in log
+        if "stated" in name:
+            ok = ok and "drop it from the input: fix bubble/couple takes the case's" in log
+        report(name, ok, "exit %s after %.1f s; output:\n%s" % (code, took, log[-1500:]), " ".join(cmd))
+    # a knob the input does not have: the launcher says so, naming the valid ones
+    cmd = launch_command(args, toml, work, "1:1", 20, variables=["dt=0"])
     code, out, took = execute(cmd, work, limit=60)
-    ok = code not in (None, 0) and "use atom_style sphere" in out and took < LIMIT
-    report("coupled: atom_style atomic", ok, "exit %s after %.1f s; output:\n%s" % (code, took, out[-1500:]),
-           " ".join(cmd))
-    return len(knobs) + 1
+    ok = code == 2 and "has no knob 'dt'; its knobs:" in out and took < LIMIT
+    report("launcher: --var dt=0", ok, "exit %s after %.1f s; output:\n%s" % (code, took, out[-1500:]), " ".join(cmd))
+    return len(runs) + 1
 
 
 def main():

@@ -98,3 +98,42 @@ TEST(Handshake, TheLiquidIsStatedOnceAndAnyRestatementMustMatch) {
   EXPECT_EQ(g.to_text(), p.to_text());
   EXPECT_TRUE(g.gravity_stated);
 }
+
+TEST(Handshake, AnInputThatStatesNoStepsTakesTheCases) {
+  Handshake p = particle_side();
+  p.substeps = 0;  // fix bubble/couple without substeps
+  p.dt_bub = 0;    // no timestep command, no restart file
+  EXPECT_EQ(compare_handshakes(flow_side(), p), "");
+  EXPECT_DOUBLE_EQ(bubble_step(flow_side()), 5e-5);
+  // a stated N_i that differs is named with the way out
+  p.substeps = 10;
+  const std::string m = compare_handshakes(flow_side(), p);
+  EXPECT_NE(m.find("substeps N_i: bubbly-flow has 20 ([coupling] substeps); LAMMPS has 10"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(m.find("drop it from the input"), std::string::npos) << m;
+}
+
+TEST(Handshake, BothSidesStartFromTheSameCheckpoint) {
+  Handshake f = flow_side();
+  Handshake p = particle_side();
+  f.first_step = 100;
+  p.first_bubble_step = 2000;  // 100 flow steps x N_i = 20
+  EXPECT_EQ(compare_handshakes(f, p), "");
+  p.first_bubble_step = 1990;
+  const std::string m = compare_handshakes(f, p);
+  EXPECT_NE(m.find("starts after flow step 100 (its --restart checkpoint), bubble step 2000"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(m.find("LAMMPS starts at step 1990"), std::string::npos) << m;
+  const Handshake g = Handshake::from_text(p.to_text());
+  EXPECT_EQ(g.first_bubble_step, 1990);
+}
+
+TEST(Handshake, TheLiquidAloneComparesAfterTheHandshake) {
+  Handshake p = particle_side();
+  EXPECT_EQ(compare_liquid(flow_side(), p), "");
+  p.liquid_viscosity = 1e-3;
+  EXPECT_NE(compare_liquid(flow_side(), p).find("liquid viscosity: bubbly-flow has 0.001002"),
+            std::string::npos);
+}

@@ -9,7 +9,7 @@
 
 namespace bubbly::coupler {
 
-constexpr int kProtocolVersion = 3;
+constexpr int kProtocolVersion = 4;
 
 // A cell field: a name and a number of scalar components ("u:3", "eps_l:1").
 struct FieldSpec {
@@ -20,6 +20,8 @@ struct FieldSpec {
 // Parses "name:components" (":1" may be omitted); throws std::invalid_argument naming the item.
 FieldSpec parse_field(const std::string &item);
 std::string format_fields(const std::vector<FieldSpec> &fields);
+// The shortest decimal that reads back to the same double, for messages people read.
+std::string shortest(double x);
 int total_components(const std::vector<FieldSpec> &fields);
 
 struct Handshake {
@@ -31,14 +33,20 @@ struct Handshake {
   // flow side only: the grid (the particles side adopts it)
   std::array<int, 3> cells{0, 0, 0};
   int halo = 0;
+  // the time steps: the flow states dt_flow and N_i ([time] dt, [coupling] substeps); the
+  // particles side takes both (dt_bub = dt_flow / N_i) or states what its input sets, which
+  // must then agree (0: not stated)
   double dt_flow = 0;  // flow side
   double dt_bub = 0;   // particles side
-  int substeps = 0;    // N_i, stated by both
+  int substeps = 0;    // N_i
   std::string units = "si";
   std::vector<FieldSpec> fields_out;  // flow -> particles
   std::vector<FieldSpec> fields_in;   // particles -> flow
   bool selftest = false;
-  long first_step = 0;  // flow steps already done when the run starts (a restart: > 0)
+  // where the run starts (a restart: > 0): the flow states its steps already done, the
+  // particles side its bubble steps (LAMMPS's timestep counter), which must be N_i x as many
+  long first_step = 0;         // flow side
+  long first_bubble_step = 0;  // particles side
   // the liquid the bubbles move in: the flow side states [fluid] of its case file; the
   // particles side what its input states too (0 / gravity_stated false: not stated, taken from
   // the flow), which must then be the same
@@ -55,12 +63,22 @@ struct Handshake {
   // flow side only: every how many flow steps the coupled checkpoint pair is written (0: none);
   // the particles side writes its half at the same steps (checkpoint.h)
   long checkpoint_every = 0;
+  // flow side only: every how many flow steps it prints a progress line (the particles side
+  // prints its own there, so that the two logs line up)
+  long progress_every = 0;
 
   std::string to_text() const;
   static Handshake from_text(const std::string &text);
 };
 
+// The bubble step the flow's side implies: dt_flow / N_i (seed §2.3).
+inline double bubble_step(const Handshake &flow) { return flow.dt_flow / flow.substeps; }
+
 // Empty when the two fit; otherwise one message listing every mismatch with both values.
 std::string compare_handshakes(const Handshake &flow, const Handshake &particles);
+// The liquid part of that comparison alone, for a side that learns what its input states
+// after the handshake (fix bubble/forces comes after fix bubble/couple in an input): lines
+// naming both values, empty when they agree or the particles side states nothing.
+std::string compare_liquid(const Handshake &flow, const Handshake &particles);
 
 }  // namespace bubbly::coupler
