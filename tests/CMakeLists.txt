@@ -297,6 +297,14 @@ endfunction()
 bubbly_coupled_sparger_check(coupling_sparger_t1 bubble-column-t1 case-10mm.toml 400)
 bubbly_coupled_sparger_check(coupling_sparger_t2_rate sparger-t2 case.toml 200)
 
+# the column generator: the seed's columns (T1, T2, P1-P3) are what it writes, their numbers are
+# the seed's tables, bad arguments are named, and a small generated column runs and delivers its gas
+add_test(NAME coupling_new_column
+         COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/new_column.py
+                 --flow $<TARGET_FILE:bubbly-flow> --root ${PROJECT_SOURCE_DIR}
+                 --lmp ${BUBBLY_TEST_LAMMPS} --plugin $<TARGET_FILE:bubblyplugin>)
+set_tests_properties(coupling_new_column PROPERTIES LABELS "mpi;regression" TIMEOUT 300)
+
 # the sparger: flow rate, residence, gas balance, unique ids, no overlap, bitwise across layouts
 function(bubbly_sparger_check name)
   add_test(NAME ${name}

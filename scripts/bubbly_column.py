@@ -1,0 +1,291 @@
+"""bubbly new-column: writes a square bubble-column case (the seed's §5.3 set-up, Table 7) --
+case.toml for bubbly-flow and in.column for LAMMPS -- that `bubbly run DIR` runs.
+
+The column: L x D x H of water (z up), no-slip side walls and bottom, a free-slip top (the free
+surface), and the seed's slits: a pressure outlet at the top of every side wall, a third of the
+wall wide and K cells high (K = 1 for T1, 2 for T2), placed on whole cells. N x N nozzles at a
+pitch dp centred on the bottom release bubbles of diameter Db at a superficial gas velocity vb
+over the cross-section. Everything else follows from these and the grid, by the rules below
+(each reproduces the T1 case the seed ran, cases/bubble-column-t1):
+
+  flow step         dt_flow = 0.5 s/m x the smallest cell size (5 mm: 2.5 ms; CFL ~ 0.5 at
+                    1 m/s), N_i = 10 bubble steps in it
+  coupling halo     the filter half-width 1.5 x the largest spacing in whole smallest cells
+  output            fields every 1 s, averages from a quarter of the run, checkpoints every 5 s
+  release           at 1.5 Db above the bottom, at the bubble's terminal velocity in still water
+                    (Tomiyama's pure-water drag, the closure of fix bubble/forces), in a column
+                    of 4 Db above each nozzle spread over a disc of half the pitch
+  removal           bubbles whose centre is within 2.5 Db of the free surface
+  DSMC              searching scope 3 Db, Verlet shell Db (seed §3.3)
+"""
+import math
+import os
+import re
+import textwrap
+
+# water at 20 C and air, as the seed's Table 6 (stated here once for the generated cases)
+WATER_DENSITY = 1000.0
+WATER_VISCOSITY = 1.002e-3
+SURFACE_TENSION = 72.86e-3
+GRAVITY = 9.81
+GAS_DENSITY = 1.0
+
+
+def num(x):
+    """x rounded to 12 significant digits, in Python's shortest form (0.15, 1000.0, 6.25e-05)"""
+    return repr(float("%.12g" % x))
+
+
+def txt(x):
+    """x for prose: 4, 0.49, 16"""
+    return "%.12g" % x
+
+
+def line(assignment, comment=None):
+    """a TOML line with its comment in column 31, as the hand-written cases have it"""
+    return assignment if comment is None else "%-29s # %s" % (assignment, comment)
+
+
+def wrapped(text, width=100):
+    """comment lines of at most width characters"""
+    return textwrap.wrap(text, width - 2, initial_indent="# ", subsequent_indent="# ",
+                         break_on_hyphens=False)
+
+
+def terminal_velocity(d):
+    """rise velocity of a lone bubble of diameter d in still water: buoyancy against Tomiyama's
+    pure-water drag, C_D = max(min(16/Re (1 + 0.15 Re^0.687), 48/Re), 8/3 Eo/(Eo + 4)), by
+    bisection (the drag grows with the velocity)"""
+    eo = (WATER_DENSITY - GAS_DENSITY) * GRAVITY * d * d / SURFACE_TENSION
+
+    def excess(u):
+        re_ = WATER_DENSITY * u * d / WATER_VISCOSITY
+        cd = max(min(16 / re_ * (1 + 0.15 * re_ ** 0.687), 48 / re_), 8 / 3 * eo / (eo + 4))
+        drag = 0.5 * cd * WATER_DENSITY * u * u * math.pi * d * d / 4
+        return (WATER_DENSITY - GAS_DENSITY) * GRAVITY * math.pi * d ** 3 / 6 - drag
+
+    lo, hi = 1e-6, 10.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if excess(mid) > 0 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def triple(text, what, kind=float):
+    parts = re.split(r"[xX]", text)
+    if len(parts) != 3:
+        raise ValueError("%s %s: expected AxBxC, e.g. 0.15x0.15x0.45" % (what, text))
+    try:
+        values = [kind(p) for p in parts]
+    except ValueError:
+        raise ValueError("%s %s: expected three numbers joined by x" % (what, text))
+    if min(values) <= 0:
+        raise ValueError("%s %s: every entry must be > 0" % (what, text))
+    return values
+
+
+def plan(size, cells, nozzles, pitch, diameter, superficial, time=20.0, dt=None, substeps=10,
+         slit_cells=1):
+    """the column's numbers, checked; raises ValueError naming the option"""
+    L, D, H = size
+    h = [L / cells[0], D / cells[1], H / cells[2]]
+    for n, c in zip("xyz", cells):
+        if c < 3:
+            raise ValueError("--cells: %d cells along %s; a column needs at least 3" % (c, n))
+    # cells need not be cubes: the rules use the smallest and the largest spacing
+    hmin, hmax = min(h), max(h)
+    if diameter <= 0 or pitch <= 0 or superficial <= 0:
+        raise ValueError("--bubble-diameter, --pitch and --superficial must be > 0")
+    if pitch < diameter:
+        raise ValueError("--pitch %s m is below the bubble diameter %s m" % (txt(pitch), txt(diameter)))
+    # every nozzle a bubble radius off the walls (fix bubble/inject's rule)
+    span = (nozzles - 1) * pitch + diameter
+    if span > min(L, D) * (1 + 1e-12):
+        raise ValueError("--nozzles %dx%d at --pitch %s m spans %s m with the bubbles, wider than the "
+                         "column (%s m)" % (nozzles, nozzles, txt(pitch), txt(span), txt(min(L, D))))
+    if slit_cells < 1 or slit_cells > cells[2] // 3:
+        raise ValueError("--slit-cells %d: between 1 and a third of the %d cells in z" % (slit_cells, cells[2]))
+    dt = dt if dt is not None else 0.5 * hmin
+    steps = int(round(time / dt))
+    if steps < 1 or abs(steps * dt - time) > 1e-9 * time:
+        raise ValueError("--time %s s is not a whole number of flow steps of %s s" % (txt(time), txt(dt)))
+    per_second = int(round(1.0 / dt))
+    halo = max(2, math.ceil(1.5 * hmax / hmin - 1e-9))
+    # a third of each wall on whole cells, centred
+    def third(n):
+        lo = round(n / 3)
+        return lo, n - lo
+    slit = {}
+    for axis, n, spacing in (("x", cells[0], h[0]), ("y", cells[1], h[1])):
+        a, b = third(n)
+        slit[axis] = (a * spacing, b * spacing)
+    return dict(L=L, D=D, H=H, cells=cells, h=h, dt=dt, substeps=substeps, steps=steps, time=time,
+                every=per_second, average_from=time / 4, checkpoint_every=5 * per_second, halo=halo,
+                filter=1.5 * hmax, slit=slit, slit_z=H - slit_cells * h[2], slit_cells=slit_cells,
+                nozzles=nozzles, pitch=pitch, d=diameter, vs=superficial,
+                release=round(terminal_velocity(diameter), 3), z0=1.5 * diameter, column=4 * diameter,
+                jitter=pitch / 2, remove_above=H - 2.5 * diameter, scope=3 * diameter, shell=diameter)
+
+
+def case_toml(p, title, command, post, run):
+    t = []
+    w = t.append
+    h = p["h"]
+    cells = "%s mm cells" % txt(1e3 * h[0]) if max(h) - min(h) <= 1e-9 * max(h) else "cells of %s x %s x %s mm" % tuple(
+        txt(1e3 * x) for x in h)
+    t += wrapped("bubbly-flow case: %s at %s. %s x %s x %s m (x, y, z; z up), %d x %d x %d cells, water, "
+                 "no-slip walls at the sides and the bottom, a free-slip top (the free surface), and "
+                 "the seed's slits (pressure outlets %s high near the top of every side wall, seed "
+                 "§5.3)." % (title, cells, txt(p["L"]), txt(p["D"]), txt(p["H"]), *p["cells"],
+                             "one cell" if p["slit_cells"] == 1 else "%d cells" % p["slit_cells"]))
+    t += wrapped("LAMMPS side: in.column (%d x %d nozzles %s mm apart, %s mm bubbles, %s cm/s)."
+                 % (p["nozzles"], p["nozzles"], txt(1e3 * p["pitch"]), txt(1e3 * p["d"]), txt(1e2 * p["vs"])))
+    t += wrapped("Run: %s" % run)
+    t += wrapped("Made by: %s" % command)
+    w("")
+    w("[domain]")
+    w("lo = [0.0, 0.0, 0.0]")
+    w("hi = [%s, %s, %s]" % (num(p["L"]), num(p["D"]), num(p["H"])))
+    w("")
+    w("[grid]")
+    w("cells = [%d, %d, %d]" % tuple(p["cells"]))
+    w("")
+    w("[time]")
+    w(line("dt = %s" % num(p["dt"]), "flow step; the bubbles take %d steps of %s s in it"
+           % (p["substeps"], txt(p["dt"] / p["substeps"]))))
+    w(line("steps = %d" % p["steps"], "%s s" % txt(p["time"])))
+    w("")
+    w("[fluid]")
+    w("density = %s" % num(WATER_DENSITY))
+    w("viscosity = %s" % num(WATER_VISCOSITY))
+    w("gravity = [0.0, 0.0, %s]" % num(-GRAVITY))
+    w("")
+    w("[solver]")
+    w("pressure_tolerance = 1.0e-8")
+    w('les = "vreman"')
+    w("")
+    w("[boundary]")
+    w(line('z_hi = "slip"', "free surface"))
+    w("")
+    w("# The seed's slits: a pressure outlet %s high and a third of the width long at the top of"
+      % ("one cell" if p["slit_cells"] == 1 else "%d cells" % p["slit_cells"]))
+    w("# every side wall, through which the liquid the entering and leaving gas displaces flows out and")
+    w("# back (seed §5.3). Liquid coming back in through an outlet brings no momentum of its own (the")
+    w("# backflow guard of flow/src/boundary.cpp); without it the inflow at a slit grew without bound")
+    w("# once the plume reached the top.")
+    for face, axis in (("x_lo", "y"), ("x_hi", "y"), ("y_lo", "x"), ("y_hi", "x")):
+        a, b = p["slit"][axis]
+        w("[[outlet]]")
+        w('face = "%s"' % face)
+        w("lo = [%s, %s]" % (num(a), num(p["slit_z"])))
+        w("hi = [%s, %s]" % (num(b), num(p["H"])))
+        w("pressure = 0.0")
+        w("")
+    w("[output]")
+    w('directory = "out"')
+    w(line("every = %d" % p["every"], "fields every 1 s"))
+    w(line("average_from = %s" % num(p["average_from"]), "time averages from %s s" % txt(p["average_from"])))
+    w("checkpoint_every = %d" % p["checkpoint_every"])
+    w("progress_every = 100")
+    w("")
+    w("[launch]")
+    w('lammps = "in.column"')
+    w('post = "%s"' % post)
+    w("")
+    w("[coupling]")
+    w("substeps = %d" % p["substeps"])
+    w(line("halo = %d" % p["halo"], "the filter half-width (%s mm) fits in %d cells" % (txt(1e3 * p["filter"]), p["halo"])))
+    return "\n".join(t) + "\n"
+
+
+def in_column(p, title):
+    n = p["nozzles"]
+    header = "\n".join(wrapped(
+        "LAMMPS side of %s, coupled to bubbly-flow (its case file): %d nozzles (%d x %d) %s mm "
+        "apart centred at the bottom release %s mm air bubbles at a superficial gas velocity of %s "
+        "cm/s; bubbles are removed at the free surface." % (title, n * n, n, n, txt(1e3 * p["pitch"]),
+                                                          txt(1e3 * p["d"]), txt(1e2 * p["vs"]))))
+    return header + """
+# Made by scripts/bubbly new-column (the command is in the case file's header); the grid is the
+# case file's alone, so one in.column serves the column at every resolution.
+# The time steps and the run's length are the case file's: fix bubble/couple takes dt_flow / N_i
+# as the timestep and sets bubbly_end (the last step) and bubbly_progress (the steps between the
+# flow's progress lines, where the thermo rows go so that the two logs line up).
+# Knobs (-var NAME VALUE):
+#   vs       superficial gas velocity, m/s                               default %(vs)s
+#   e        bubble-bubble restitution                                   default 1.0
+#   seed     random seed (DSMC, sparger phases and jitter)               default 2020
+#   swarm    the swarm drag's gas fraction: yes (the other bubbles') or local (the grid's at
+#            the bubble, its own included; particles/doc/fix_bubble_forces.md)  default yes
+#   resume   1: continue from the newest complete coupled checkpoint pair in 'checkpoints'
+#            (written at the case's output.checkpoint_every, LAMMPS's half through fix
+#            bubble/couple), with bubbly-flow --restart latest; 0: a fresh start   default 0
+#   checkpoints  the case's output.directory (where the pair is)                  default out
+#   dump     1: write the final bubbles, sorted by id, to column.bubbles       default 0
+#   plugin   path of bubblyplugin.so
+variable plugin index ../../build/bubblyplugin.so
+variable vs index %(vs)s
+variable e index 1.0
+variable seed index 2020
+variable swarm index yes
+variable resume index 0
+variable checkpoints index out
+variable dump index 0
+plugin load ${plugin}
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+# read_restart's '*': the largest step found, the newest complete pair (coupler/checkpoint.h)
+if "${resume} == 0" then "region column block 0 %(L)s 0 %(D)s 0 %(H)s" "create_box 1 column" &
+  else "read_restart ${checkpoints}/checkpoint_*.lammps"
+# DSMC searching scope 3 d, Verlet shell 1 d (seed §3.3)
+pair_style dsmc/bubble %(scope)s
+pair_coeff * * ${e}
+neighbor %(shell)s bin
+neigh_modify every 1 delay 0 check yes
+fix couple all bubble/couple
+# bubbles enter at the Tomiyama terminal velocity, at the first clear one of 32 candidates in a
+# %(column_mm)s mm column above each nozzle, spread over a disc of half the pitch (a 2 mm disc could not take
+# the gas: particles/doc/fix_bubble_inject.md); a batch every flow step
+fix sparger all bubble/inject diameter %(d)s density 1.0 square %(n)d %(pitch)s %(cx)s %(cy)s %(z0)s &
+    superficial ${vs} velocity 0 0 %(release)s jitter %(jitter)s column %(column)s tries 32 every ${bubbly_substeps} &
+    seed ${seed} remove_above %(remove)s
+# the liquid's density, viscosity and gravity come from the case file ([fluid]) through the
+# handshake; the surface tension only the bubbles need
+fix forces all bubble/forces surface_tension %(sigma)s integrator euler swarm ${swarm} couple couple
+fix walls all bubble/wall all
+fix dsmc all dsmc/bubble seed ${seed}
+variable holdup equal f_couple[5]/(%(L)s*%(D)s*%(H)s)
+# the bubbles' mean rise velocity, and the liquid's at them and their slip (f_forces[5], [6]):
+# the residence-time budget of the post-processing
+compute rise all reduce ave vz
+thermo_style custom step time atoms f_sparger[1] f_sparger[2] f_sparger[5] f_dsmc[1] v_holdup f_couple[5] f_couple[6] f_forces[3] c_rise f_forces[5] f_forces[6]
+thermo_modify format float %%.15g
+thermo ${bubbly_progress}
+# a resumed run goes on to the same final step as an uninterrupted one
+run ${bubbly_end} upto
+if "${dump} == 1" then "write_dump all custom column.bubbles id x y z vx vy vz modify sort id format float %%.17g"
+""" % dict(n=n, vs=num(p["vs"]), L=num(p["L"]), D=num(p["D"]),
+           H=num(p["H"]), scope=num(p["scope"]), shell=num(p["shell"]), column_mm=txt(1e3 * p["column"]),
+           d=num(p["d"]), pitch=num(p["pitch"]), cx=num(p["L"] / 2), cy=num(p["D"] / 2), z0=num(p["z0"]),
+           release=num(p["release"]), jitter=num(p["jitter"]), column=num(p["column"]),
+           remove=num(p["remove_above"]), sigma=num(SURFACE_TENSION))
+
+
+def write(directory, p, title, command, post, run, case_name="case.toml", force=False):
+    """writes DIRECTORY/case_name and DIRECTORY/in.column; returns their paths"""
+    os.makedirs(directory, exist_ok=True)
+    files = {case_name: case_toml(p, title, command, post, run), "in.column": in_column(p, title)}
+    written = []
+    for name, text in files.items():
+        path = os.path.join(directory, name)
+        if os.path.exists(path) and not force:
+            if open(path).read() != text:
+                raise FileExistsError("%s exists and differs; --force replaces it" % path)
+        with open(path + ".part", "w") as f:
+            f.write(text)
+        os.replace(path + ".part", path)
+        written.append(path)
+    return written
