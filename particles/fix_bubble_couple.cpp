@@ -165,10 +165,6 @@ void FixBubbleCouple::init() {
     error->all(FLERR, fmt::format("Fix bubble/couple {}: the bubbles' gas volume needs their radii; "
                                   "use atom_style sphere (this input has atom_style {})",
                                   id, atom->atom_style));
-  if (domain->xperiodic || domain->yperiodic || domain->zperiodic)
-    error->all(FLERR,
-               "Fix bubble/couple does not support periodic boundaries yet; "
-               "use 'boundary f f f' with walls");
 }
 
 [[noreturn]] void FixBubbleCouple::fail(const cpl::Error &e) {
@@ -203,6 +199,7 @@ void FixBubbleCouple::handshake() {
   mine.dt_bub = update->dt_default ? 0.0 : update->dt;
   mine.substeps = substeps_;
   mine.units = update->unit_style;
+  for (int d = 0; d < 3; ++d) mine.periodic[std::size_t(d)] = domain->periodicity[d] != 0;
   mine.fields_out = fields_out_;
   mine.fields_in = fields_in_;
   mine.selftest = selftest_;
@@ -289,6 +286,7 @@ void FixBubbleCouple::start() {
     start_checkpoints(flow.checkpoint_every, flow.output_directory);
   grid_.cells = flow.cells;
   grid_.origin = flow.domain_lo;
+  grid_.periodic = flow.periodic;
   for (int d = 0; d < 3; ++d)
     grid_.spacing[d] = (flow.domain_hi[d] - flow.domain_lo[d]) / flow.cells[d];
   halo_ = flow.halo;
@@ -552,9 +550,13 @@ void FixBubbleCouple::deposit_selftest() {
   const cpl::IndexBox &box = deposits_.box;
   for (int n = 0; n < atom->nlocal; ++n) {
     if (!(mask[n] & groupbit)) continue;
+    // on a periodic axis an atom LAMMPS has not yet moved back into the box deposits into the
+    // image of its cell (the same grid cell whenever LAMMPS re-neighbours: any layout)
     int c[3];
     for (int d = 0; d < 3; ++d)
-      c[d] = std::clamp(grid_.cell_index(d, x[n][d]), 0, grid_.cells[d] - 1);
+      c[d] = grid_.periodic[std::size_t(d)]
+                 ? grid_.cell_index(d, x[n][d])
+                 : std::clamp(grid_.cell_index(d, x[n][d]), 0, grid_.cells[d] - 1);
     if (!box.contains(c[0], c[1], c[2]))
       error->one(FLERR, fmt::format("fix bubble/couple: atom {} at ({}, {}, {}) lies outside this "
                                     "rank's coupling box {}",
@@ -562,7 +564,8 @@ void FixBubbleCouple::deposit_selftest() {
     try {
       deposits_.at(0, c[0], c[1], c[2]) += cpl::to_fixed(1.0);
       deposits_.at(1, c[0], c[1], c[2]) += cpl::to_fixed(std::ldexp(double(tag[n]), -20));
-      deposits_.at(2, c[0], c[1], c[2]) += cpl::to_fixed(cpl::selftest_cell_code(c[0], c[1], c[2]));
+      deposits_.at(2, c[0], c[1], c[2]) += cpl::to_fixed(
+          cpl::selftest_cell_code(grid_.wrap(0, c[0]), grid_.wrap(1, c[1]), grid_.wrap(2, c[2])));
       deposits_.at(3, c[0], c[1], c[2]) += cpl::to_fixed(v[n][0]);
     } catch (const std::range_error &e) {
       error->one(FLERR, fmt::format("fix bubble/couple: atom {}: {}", tag[n], e.what()));
@@ -578,7 +581,8 @@ void FixBubbleCouple::stencil(const double x[3], Stencil &st) const {
   for (int d = 0; d < 3; ++d) {
     st.count[d] =
         bubbly::filter::axis_weights(x[d], grid_.origin[d], grid_.spacing[d], grid_.cells[d],
-                                     filter_width_, st.cell[d], st.weight[d]);
+                                     filter_width_, st.cell[d], st.weight[d],
+                                     grid_.periodic[std::size_t(d)]);
     const int lo = st.cell[d][0], hi = st.cell[d][st.count[d] - 1];
     if (lo < fields_.box.lo[d] || hi >= fields_.box.hi[d])
       error->one(FLERR,
@@ -693,7 +697,9 @@ void FixBubbleCouple::check_selftest_fields() {
   const cpl::IndexBox &box = fields_.box;
   for (int c = 0; c < fields_.components; ++c)
     cpl::for_each_cell(box, [&](int i, int j, int k) {
-      const double want = cpl::selftest_field_value(c, i, j, k, block_);
+      // a cell beyond a periodic end is an image of the grid's
+      const double want = cpl::selftest_field_value(c, grid_.wrap(0, i), grid_.wrap(1, j),
+                                                    grid_.wrap(2, k), block_);
       const double got = fields_.at(c, i, j, k);
       if (got != want)
         error->one(FLERR,

@@ -46,6 +46,13 @@ foreach(style brick tiled)
   endforeach()
 endforeach()
 bubbly_coupled_test(coupling_selftest_tiled_balance_fix_3_4 "mpi;regression" -A 3 -B 4 --style tiled --balance fix)
+# periodic grids (issue 11): LAMMPS boxes reach past the grid, their cells there are images;
+# every value exact and the deposit checksum of every layout the 1:1 one's
+bubbly_coupled_test(coupling_selftest_periodic_xy_2_3 "mpi;regression" -A 2 -B 3 --periodic xy)
+bubbly_coupled_test(coupling_selftest_periodic_xy_1_4_tiled "mpi;regression" -A 1 -B 4 --periodic xy --style tiled)
+bubbly_coupled_test(coupling_selftest_periodic_xyz_5_3 "mpi;regression" -A 5 -B 3 --periodic xyz)
+bubbly_coupled_test(coupling_selftest_periodic_xyz_3_4_balance_fix "mpi;regression"
+                    -A 3 -B 4 --periodic xyz --style tiled --balance fix)
 
 # failures: each must end the whole job non-zero within 30 s, with its message, under the default
 # watchdog (before the coupling starts, mid-run, at the first and the last step)

@@ -5,6 +5,7 @@
 #include <climits>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -186,6 +187,8 @@ Handshake Coupler::handshake(const Handshake &mine) {
     throw HandshakeError(message);
   }
   const Handshake &flow = side_ == Side::flow ? mine : peer;
+  grid_.cells = flow.cells;
+  grid_.periodic = flow.periodic;
   components_out_ = total_components(flow.fields_out);
   components_in_ = total_components(flow.fields_in);
   return peer;
@@ -212,11 +215,43 @@ void Coupler::rebuild_map(const IndexBox &my_box) {
   };
   peer_boxes_ = unpack(remote, remote_size_);
   my_boxes_ = unpack(local, size_);
+  // A particles-side box may reach past the grid on a periodic axis: its cells there are images
+  // of the grid's. Shifting by whole periods s brings each image onto the flow's boxes; the
+  // pieces of a pair come in the order of s on both sides (z, then y, then x, ascending).
+  std::array<int, 3> first{0, 0, 0}, last{0, 0, 0};
+  const bool particles = side_ == Side::particles;
+  for (const IndexBox &b : particles ? std::vector<IndexBox>{my_box} : peer_boxes_) {
+    if (b.empty()) continue;
+    for (int d = 0; d < 3; ++d) {
+      if (!grid_.periodic[std::size_t(d)]) continue;
+      const int n = grid_.cells[d];
+      auto period = [n](int i) { return i >= 0 ? i / n : -((-i + n - 1) / n); };  // floor(i / n)
+      first[d] = std::min(first[d], period(b.lo[d]));
+      last[d] = std::max(last[d], period(b.hi[d] - 1));
+    }
+  }
+  std::map<int, Partner> by_rank;
+  for (int sz = first[2]; sz <= last[2]; ++sz)
+    for (int sy = first[1]; sy <= last[1]; ++sy)
+      for (int sx = first[0]; sx <= last[0]; ++sx) {
+        const std::array<int, 3> shift{sx * grid_.cells[0], sy * grid_.cells[1],
+                                       sz * grid_.cells[2]};
+        auto moved = [&shift](IndexBox b, int sign) {
+          for (int d = 0; d < 3; ++d) b.lo[d] += sign * shift[d], b.hi[d] += sign * shift[d];
+          return b;
+        };
+        if (particles) {  // my cells at this image, in my (unwrapped) index space
+          for (const auto &o : find_overlaps({moved(my_box, -1)}, peer_boxes_))
+            by_rank[o.b].pieces.push_back(moved(o.cells, +1));
+        } else {  // the grid's cells that the peers' image boxes hold
+          std::vector<IndexBox> images;
+          for (const auto &b : peer_boxes_) images.push_back(moved(b, -1));
+          for (const auto &o : find_overlaps({my_box}, images)) by_rank[o.b].pieces.push_back(o.cells);
+        }
+      }
   partners_.clear();
-  for (const auto &o : find_overlaps({my_box}, peer_boxes_)) {
-    Partner p;
-    p.rank = o.b;
-    p.cells = o.cells;
+  for (auto &[rank, p] : by_rank) {
+    p.rank = rank;
     partners_.push_back(std::move(p));
   }
   stats_.rebuilds++;
@@ -239,17 +274,19 @@ void Coupler::send_cells(std::int64_t step, const CellStore<T> &store, int tag, 
   std::vector<MPI_Request> req;
   const int nc = store.components;
   for (auto &p : partners_) {
-    const std::size_t n = std::size_t(p.cells.cells());
+    const std::size_t n = std::size_t(p.cells());
     p.send.resize(sizeof(Header) + n * nc * sizeof(T));
     const Header h{step, kData};
     std::memcpy(p.send.data(), &h, sizeof h);
     char *out = p.send.data() + sizeof(Header);
-    const std::size_t row = std::size_t(p.cells.extent(0)) * sizeof(T);
     for (int c = 0; c < nc; ++c)
-      for_each_row(p.cells, [&](int j, int k) {
-        std::memcpy(out, store.ptr(c, p.cells.lo[0], j, k), row);
-        out += row;
-      });
+      for (const IndexBox &piece : p.pieces) {
+        const std::size_t row = std::size_t(piece.extent(0)) * sizeof(T);
+        for_each_row(piece, [&](int j, int k) {
+          std::memcpy(out, store.ptr(c, piece.lo[0], j, k), row);
+          out += row;
+        });
+      }
     req.emplace_back();
     MPI_Isend(p.send.data(), int(p.send.size()), MPI_BYTE, p.rank, tag, inter_, &req.back());
     stats_.bytes_sent += std::int64_t(p.send.size());
@@ -272,7 +309,7 @@ Coupler::Kind Coupler::receive_from_partners(std::int64_t step, int tag,
   std::vector<MPI_Request> req;
   for (auto &p : partners_) {
     p.recv.resize(sizeof(Header) +
-                  std::size_t(p.cells.cells()) * components * payload_bytes_per_cell);
+                  std::size_t(p.cells()) * components * payload_bytes_per_cell);
     req.emplace_back();
     MPI_Irecv(p.recv.data(), int(p.recv.size()), MPI_BYTE, p.rank, tag, inter_, &req.back());
   }
@@ -305,17 +342,19 @@ Event Coupler::receive_deposits(std::int64_t step, FixedArray &sum) {
   if (kind == kStop) return Event::stop;
   for (auto &p : partners_) {
     const char *in = p.recv.data() + sizeof(Header);
-    const int n = p.cells.extent(0);
     for (int c = 0; c < components_in_; ++c)
-      for_each_row(p.cells, [&](int j, int k) {
-        Fixed *dst = &sum.at(c, p.cells.lo[0], j, k);
-        for (int i = 0; i < n; ++i) {
-          Fixed v;
-          std::memcpy(&v, in, sizeof v);
-          in += sizeof v;
-          dst[i] += v;
-        }
-      });
+      for (const IndexBox &piece : p.pieces) {
+        const int n = piece.extent(0);
+        for_each_row(piece, [&](int j, int k) {
+          Fixed *dst = &sum.at(c, piece.lo[0], j, k);
+          for (int i = 0; i < n; ++i) {
+            Fixed v;
+            std::memcpy(&v, in, sizeof v);
+            in += sizeof v;
+            dst[i] += v;
+          }
+        });
+      }
     stats_.bytes_received += std::int64_t(p.recv.size());
   }
   stats_.exchanges++;
@@ -329,12 +368,14 @@ Event Coupler::receive_fields(std::int64_t step, CellArray &fields) {
   if (kind != kData) throw Error("coupling protocol error: unexpected control message with fields");
   for (auto &p : partners_) {
     const char *in = p.recv.data() + sizeof(Header);
-    const std::size_t row = std::size_t(p.cells.extent(0)) * sizeof(double);
     for (int c = 0; c < components_out_; ++c)
-      for_each_row(p.cells, [&](int j, int k) {
-        std::memcpy(&fields.at(c, p.cells.lo[0], j, k), in, row);
-        in += row;
-      });
+      for (const IndexBox &piece : p.pieces) {
+        const std::size_t row = std::size_t(piece.extent(0)) * sizeof(double);
+        for_each_row(piece, [&](int j, int k) {
+          std::memcpy(&fields.at(c, piece.lo[0], j, k), in, row);
+          in += row;
+        });
+      }
     stats_.bytes_received += std::int64_t(p.recv.size());
   }
   return Event::data;

@@ -78,6 +78,7 @@ std::string Handshake::to_text() const {
   s << "domain_hi " << domain_hi[0] << " " << domain_hi[1] << " " << domain_hi[2] << "\n";
   s << "cells " << cells[0] << " " << cells[1] << " " << cells[2] << "\n";
   s << "halo " << halo << "\n";
+  s << "periodic " << periodic[0] << " " << periodic[1] << " " << periodic[2] << "\n";
   s << "dt_flow " << dt_flow << "\n";
   s << "dt_bub " << dt_bub << "\n";
   s << "substeps " << substeps << "\n";
@@ -134,6 +135,11 @@ Handshake Handshake::from_text(const std::string &text) {
       ls >> h.cells[0] >> h.cells[1] >> h.cells[2];
     else if (key == "halo")
       ls >> h.halo;
+    else if (key == "periodic") {
+      int p[3] = {0, 0, 0};
+      ls >> p[0] >> p[1] >> p[2];
+      for (int d = 0; d < 3; ++d) h.periodic[std::size_t(d)] = p[d] != 0;
+    }
     else if (key == "dt_flow")
       ls >> h.dt_flow;
     else if (key == "dt_bub")
@@ -202,6 +208,17 @@ std::string compare_handshakes(const Handshake &f, const Handshake &p) {
     m << "  domain: " << fn << " has lo = " << vec3(f.domain_lo) << ", hi = " << vec3(f.domain_hi)
       << " ([domain] of the case file); " << pn << " has lo = " << vec3(p.domain_lo)
       << ", hi = " << vec3(p.domain_hi) << " (its simulation box)\n";
+  if (f.periodic != p.periodic) {
+    auto axes = [](const std::array<bool, 3> &v) {
+      std::string a;
+      for (int d = 0; d < 3; ++d)
+        if (v[std::size_t(d)]) a += "xyz"[d];
+      return a.empty() ? std::string("none") : a;
+    };
+    m << "  periodic axes: " << fn << " has " << axes(f.periodic)
+      << " ([boundary] periodic on both faces); " << pn << " has " << axes(p.periodic)
+      << " (its boundary command: p on those axes, f elsewhere)\n";
+  }
   // the input may leave both to the case (0); what it states must agree
   const std::string taken = "; drop it from the input: fix bubble/couple takes the case's\n";
   if (p.substeps != 0 && f.substeps != p.substeps)

@@ -406,6 +406,9 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
     h.domain_hi = c.domain_hi;
     h.cells = c.grid.cells;
     h.halo = c.coupling.halo;
+    for (int d = 0; d < 3; ++d)
+      h.periodic[std::size_t(d)] =
+          c.boundaries.face[std::size_t(d)][0].type == flow::BoundaryType::periodic;
     h.dt_flow = c.dt;
     h.substeps = c.coupling.substeps;
     h.fields_out = c.coupling.fields_out;

@@ -32,16 +32,17 @@ constexpr int kMaxCellsPerAxis = 32;
 
 // Weights along one axis with cells [0, ncells) of width h from x0, walls at both ends: fills
 // cell[] and weight[] (distinct cells, ascending) and returns their count. The half-width must
-// satisfy n <= (kMaxCellsPerAxis / 2 - 1) h.
+// satisfy n <= (kMaxCellsPerAxis / 2 - 1) h. On a periodic axis nothing is folded: the cells
+// beyond an end keep their indices (-1, ncells, ...), images the caller maps onto the grid.
 inline int axis_weights(double x, double x0, double h, int ncells, double n, int cell[],
-                        double weight[]) {
+                        double weight[], bool periodic = false) {
   const int first = int(std::floor((x - n - x0) / h));
   const int last = int(std::floor((x + n - x0) / h));
   double folded[kMaxCellsPerAxis];
   int lo = ncells, hi = -1;
   // fold the virtual cells beyond a wall back in, as often as needed (a thin axis)
-  auto fold = [ncells](int m) {
-    while (m < 0 || m >= ncells) m = m < 0 ? -1 - m : 2 * ncells - 1 - m;
+  auto fold = [ncells, periodic](int m) {
+    while (!periodic && (m < 0 || m >= ncells)) m = m < 0 ? -1 - m : 2 * ncells - 1 - m;
     return m;
   };
   const int span = std::min(last, first + kMaxCellsPerAxis - 1);

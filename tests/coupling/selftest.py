@@ -50,7 +50,8 @@ def write_atoms(path, n, seed, box_hi):
             f.write("%d %.17g %.17g %.17g\n" % (i, *v))
 
 
-def write_case(path, atoms, steps, abort_at, dt_flow, watchdog):
+def write_case(path, atoms, steps, abort_at, dt_flow, watchdog, periodic=""):
+    faces = "".join('%s_lo = "periodic"\n%s_hi = "periodic"\n' % (a, a) for a in periodic)
     with open(path, "w") as f:
         f.write(f"""# coupling self-test case, written by tests/coupling/selftest.py
 [domain]
@@ -64,6 +65,8 @@ cells = [{CELLS[0]}, {CELLS[1]}, {CELLS[2]}]
 dt = {dt_flow!r}
 steps = {steps}
 
+[boundary]
+{faces}
 [launch]
 lammps = "in.selftest"
 
@@ -79,7 +82,9 @@ abort_at_step = {abort_at}
 """)
 
 
-def write_lammps_input(path, plugin, style, balance, steps, dt_bub, fault, watchdog):
+def write_lammps_input(path, plugin, style, balance, steps, dt_bub, fault, watchdog, periodic=""):
+    boundary = " ".join("p" if a in periodic else "f" for a in "xyz")
+    walls = " ".join("%slo EDGE %shi EDGE" % (a, a) for a in "xyz" if a not in periodic)
     total = steps * SUBSTEPS
     half = (steps // 2) * SUBSTEPS
     if balance == "fix":
@@ -112,7 +117,7 @@ plugin load ${{plugin}}
 units si
 atom_style atomic
 atom_modify map array
-boundary f f f
+boundary {boundary}
 comm_style {style}
 read_data atoms.data
 mass 1 1.0e-6
@@ -120,7 +125,7 @@ neighbor 0.05 bin
 neigh_modify every 1 delay 0 check yes
 timestep {dt_bub!r}
 {early}fix move all nve
-fix walls all wall/reflect xlo EDGE xhi EDGE ylo EDGE yhi EDGE zlo EDGE zhi EDGE
+{"fix walls all wall/reflect " + walls if walls else ""}
 {bal_fix}
 fix cpl all bubble/couple substeps {SUBSTEPS} selftest yes{"" if watchdog is None else " watchdog %r" % watchdog}
 {second}thermo_style custom step atoms f_cpl[1] f_cpl[2]
@@ -140,6 +145,7 @@ def main():
     ap.add_argument("--style", choices=["brick", "tiled"], default="brick")
     ap.add_argument("--balance", choices=["none", "command", "fix"], default="none")
     ap.add_argument("--atoms", type=int, default=400)
+    ap.add_argument("--periodic", default="", help="periodic axes of the grid and the box, e.g. xy")
     ap.add_argument("--steps", type=int, default=24)
     ap.add_argument("--fault", choices=["none", "domain", "dt", "lammps-error", "flow-abort", "lammps-short",
                                         "flow-short", "lammps-stall", "two-couplings", "lammps-error-start",
@@ -166,9 +172,10 @@ def main():
     # adaptive after), not when it fires; the stall tests a stated one
     watchdog = 5.0 if args.fault == "lammps-stall" else None
     write_atoms(os.path.join(work, "atoms.data"), args.atoms, 2026, box_hi)
-    write_case(os.path.join(work, "case.toml"), args.atoms, args.steps, abort_at, SUBSTEPS * DT_BUB, watchdog)
+    write_case(os.path.join(work, "case.toml"), args.atoms, args.steps, abort_at, SUBSTEPS * DT_BUB, watchdog,
+               args.periodic)
     write_lammps_input(os.path.join(work, "in.selftest"), os.path.abspath(args.plugin), args.style,
-                       args.balance, args.steps, dt_bub, args.fault, watchdog)
+                       args.balance, args.steps, dt_bub, args.fault, watchdog, args.periodic)
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_mpi_yield_when_idle="1", OMPI_MCA_rmaps_base_oversubscribe="1")
     if args.color_flag == "-m":
@@ -217,19 +224,23 @@ def main():
         if args.balance != "none" and checked and int(checked.group(2)) == 0:
             failures.append("balance did not move the LAMMPS sub-domains (no map rebuild); the test proves nothing")
         if m:
-            key = "atoms=%d steps=%d" % (args.atoms, args.steps)
+            key = "atoms=%d steps=%d" % (args.atoms, args.steps) + (" periodic=" + args.periodic if args.periodic else "")
             if args.regenerate:
+                # this key's line, the others kept
                 os.makedirs(os.path.dirname(REFERENCE), exist_ok=True)
+                lines = open(REFERENCE).read().splitlines() if os.path.exists(REFERENCE) else []
+                lines = [ln for ln in lines if not ln.startswith("#") and not ln.startswith(key + " ")]
                 with open(REFERENCE, "w") as f:
-                    f.write("# bubbly coupling self-test: deposit checksum, generated on layout %d:%d by\n"
-                            "# tests/coupling/selftest.py --regenerate; every layout must match it bitwise\n"
-                            "%s %s\n" % (args.flow_ranks, args.lammps_ranks, key, m.group(1)))
-                print("reference rewritten:", REFERENCE)
+                    f.write("# bubbly coupling self-test: deposit checksums, each generated on layout 1:1 by\n"
+                            "# tests/coupling/selftest.py --regenerate [--periodic AXES]; every layout must\n"
+                            "# match its line bitwise\n")
+                    f.write("".join(ln + "\n" for ln in sorted(lines + ["%s %s" % (key, m.group(1))])))
+                print("reference line written:", REFERENCE, key)
             else:
                 ref = None
                 with open(REFERENCE) as f:
                     for line in f:
-                        if line.startswith(key + " "):
+                        if line.rsplit(" ", 1)[0] == key:
                             ref = line.split()[-1]
                 if ref is None:
                     failures.append("no reference for %s in %s (run with --regenerate)" % (key, REFERENCE))

@@ -98,3 +98,30 @@ TEST(PolynomialFilter, FirstMomentIsThePositionAwayFromWalls) {
     EXPECT_NEAR(m1, x, 3e-3 * h) << x << " off by " << (m1 - x) / h << " h";
   }
 }
+
+TEST(PolynomialFilter, PeriodicAxisKeepsTheImagesUnfolded) {
+  // 10 cells of 1 cm, half-width 1.5 cm: a bubble 0.4 cm from the lower end reaches cells -2..1;
+  // nothing is folded, the weights are the kernel's integrals over each cell and sum to 1
+  const double h = 0.01, n = 0.015, x = 0.004;
+  int cell[bubbly::filter::kMaxCellsPerAxis];
+  double w[bubbly::filter::kMaxCellsPerAxis];
+  const int count = bubbly::filter::axis_weights(x, 0.0, h, 10, n, cell, w, true);
+  ASSERT_EQ(count, 4);
+  double sum = 0;
+  for (int q = 0; q < count; ++q) {
+    EXPECT_EQ(cell[q], q - 2);
+    const double want = bubbly::filter::kernel_cumulative((cell[q] + 1) * h - x, n) -
+                        bubbly::filter::kernel_cumulative(cell[q] * h - x, n);
+    EXPECT_NEAR(w[q], want, 1e-15);
+    sum += w[q];
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-14);
+  // the same bubble one period on: the same weights on cells shifted by the period
+  int cell2[bubbly::filter::kMaxCellsPerAxis];
+  double w2[bubbly::filter::kMaxCellsPerAxis];
+  ASSERT_EQ(bubbly::filter::axis_weights(x + 10 * h, 0.0, h, 10, n, cell2, w2, true), count);
+  for (int q = 0; q < count; ++q) {
+    EXPECT_EQ(cell2[q], cell[q] + 10);
+    EXPECT_NEAR(w2[q], w[q], 1e-13);
+  }
+}

@@ -137,3 +137,18 @@ TEST(Handshake, TheLiquidAloneComparesAfterTheHandshake) {
   EXPECT_NE(compare_liquid(flow_side(), p).find("liquid viscosity: bubbly-flow has 0.001002"),
             std::string::npos);
 }
+
+TEST(Handshake, PeriodicAxesMustAgree) {
+  Handshake f = flow_side();
+  Handshake p = particle_side();
+  f.periodic = {true, true, false};
+  p.periodic = {true, true, false};
+  EXPECT_EQ(compare_handshakes(f, p), "");
+  p.periodic = {false, false, false};
+  const std::string m = compare_handshakes(f, p);
+  EXPECT_NE(m.find("periodic axes: bubbly-flow has xy ([boundary] periodic on both faces); LAMMPS "
+                   "has none"),
+            std::string::npos)
+      << m;
+  EXPECT_EQ(Handshake::from_text(f.to_text()).periodic, f.periodic);
+}

@@ -129,7 +129,15 @@ class Coupler {
  private:
   struct Partner {
     int rank = 0;    // rank in the remote group
-    IndexBox cells;  // shared cells
+    // the shared cells in this side's index space, one piece per periodic image (a box of the
+    // particles side may reach past the grid on a periodic axis); both sides list the pieces of
+    // a pair in the same order, so a message is their cells one piece after another
+    std::vector<IndexBox> pieces;
+    std::int64_t cells() const {
+      std::int64_t n = 0;
+      for (const auto &b : pieces) n += b.cells();
+      return n;
+    }
     std::vector<char> send, recv;
   };
   enum Kind : std::int64_t { kData = 1, kRebuild = 2, kStop = 3 };
@@ -160,6 +168,7 @@ class Coupler {
   int rank_ = 0, size_ = 1, remote_size_ = 0;
   int components_out_ = 0, components_in_ = 0;
   IndexBox my_box_;
+  GridSpec grid_;  // the flow's cells and periodic axes (from the handshake)
   std::vector<IndexBox> my_boxes_, peer_boxes_;
   std::vector<Partner> partners_;
   ExchangeStats stats_;

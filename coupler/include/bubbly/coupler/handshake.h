@@ -33,6 +33,9 @@ struct Handshake {
   // flow side only: the grid (the particles side adopts it)
   std::array<int, 3> cells{0, 0, 0};
   int halo = 0;
+  // periodic axes: the flow's [boundary] (periodic on both faces), LAMMPS's 'boundary p';
+  // stated by both, they must agree
+  std::array<bool, 3> periodic{false, false, false};
   // the time steps: the flow states dt_flow and N_i ([time] dt, [coupling] substeps); the
   // particles side takes both (dt_bub = dt_flow / N_i) or states what its input sets, which
   // must then agree (0: not stated)
