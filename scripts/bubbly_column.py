@@ -52,17 +52,21 @@ def wrapped(text, width=100):
                          break_on_hyphens=False)
 
 
-def terminal_velocity(d):
-    """rise velocity of a lone bubble of diameter d in still water: buoyancy against Tomiyama's
-    pure-water drag, C_D = max(min(16/Re (1 + 0.15 Re^0.687), 48/Re), 8/3 Eo/(Eo + 4)), by
-    bisection (the drag grows with the velocity)"""
+def terminal_velocity(d, holdup=0.0):
+    """slip velocity of a bubble of diameter d in water: buoyancy against Tomiyama's pure-water
+    drag, C_D = max(min(16/Re (1 + 0.15 Re^0.687), 48/Re), 8/3 Eo/(Eo + 4)), by bisection (the
+    drag grows with the velocity). In a homogeneous swarm of gas fraction `holdup` the liquid's
+    pressure gradient is the mixture's weight, (1 - holdup) rho_l g, and the drag carries
+    Roghair et al.'s swarm factor (1 - holdup)(1 + 18 holdup / Eo) (seed Table 2); holdup = 0 is
+    a lone bubble in still water"""
     eo = (WATER_DENSITY - GAS_DENSITY) * GRAVITY * d * d / SURFACE_TENSION
+    swarm = (1 - holdup) * (1 + 18 * holdup / eo)
 
     def excess(u):
         re_ = WATER_DENSITY * u * d / WATER_VISCOSITY
-        cd = max(min(16 / re_ * (1 + 0.15 * re_ ** 0.687), 48 / re_), 8 / 3 * eo / (eo + 4))
+        cd = max(min(16 / re_ * (1 + 0.15 * re_ ** 0.687), 48 / re_), 8 / 3 * eo / (eo + 4)) * swarm
         drag = 0.5 * cd * WATER_DENSITY * u * u * math.pi * d * d / 4
-        return (WATER_DENSITY - GAS_DENSITY) * GRAVITY * math.pi * d ** 3 / 6 - drag
+        return ((1 - holdup) * WATER_DENSITY - GAS_DENSITY) * GRAVITY * math.pi * d ** 3 / 6 - drag
 
     lo, hi = 1e-6, 10.0
     for _ in range(200):
@@ -85,7 +89,7 @@ def triple(text, what, kind=float):
 
 
 def plan(size, cells, nozzles, pitch, diameter, superficial, time=20.0, dt=None, substeps=10,
-         slit_cells=1):
+         slit_cells=1, periodic_sides=False):
     """the column's numbers, checked; raises ValueError naming the option"""
     L, D, H = size
     h = [L / cells[0], D / cells[1], H / cells[2]]
@@ -103,7 +107,7 @@ def plan(size, cells, nozzles, pitch, diameter, superficial, time=20.0, dt=None,
     if span > min(L, D) * (1 + 1e-12):
         raise ValueError("--nozzles %dx%d at --pitch %s m spans %s m with the bubbles, wider than the "
                          "column (%s m)" % (nozzles, nozzles, txt(pitch), txt(span), txt(min(L, D))))
-    if slit_cells < 1 or slit_cells > cells[2] // 3:
+    if not periodic_sides and (slit_cells < 1 or slit_cells > cells[2] // 3):
         raise ValueError("--slit-cells %d: between 1 and a third of the %d cells in z" % (slit_cells, cells[2]))
     dt = dt if dt is not None else 0.5 * hmin
     steps = int(round(time / dt))
@@ -119,12 +123,32 @@ def plan(size, cells, nozzles, pitch, diameter, superficial, time=20.0, dt=None,
     for axis, n, spacing in (("x", cells[0], h[0]), ("y", cells[1], h[1])):
         a, b = third(n)
         slit[axis] = (a * spacing, b * spacing)
-    return dict(L=L, D=D, H=H, cells=cells, h=h, dt=dt, substeps=substeps, steps=steps, time=time,
+    return dict(periodic=periodic_sides, L=L, D=D, H=H, cells=cells, h=h, dt=dt, substeps=substeps, steps=steps, time=time,
                 every=per_second, average_from=time / 4, checkpoint_every=5 * per_second, halo=halo,
                 filter=1.5 * hmax, slit=slit, slit_z=H - slit_cells * h[2], slit_cells=slit_cells,
                 nozzles=nozzles, pitch=pitch, d=diameter, vs=superficial,
                 release=round(terminal_velocity(diameter), 3), z0=1.5 * diameter, column=4 * diameter,
                 jitter=pitch / 2, remove_above=H - 2.5 * diameter, scope=3 * diameter, shell=diameter)
+
+
+def slits(w, p):
+    """the free surface and the seed's four slits (§5.3)"""
+    w(line('z_hi = "slip"', "free surface"))
+    w("")
+    w("# The seed's slits: a pressure outlet %s high and a third of the width long at the top of"
+      % ("one cell" if p["slit_cells"] == 1 else "%d cells" % p["slit_cells"]))
+    w("# every side wall, through which the liquid the entering and leaving gas displaces flows out and")
+    w("# back (seed §5.3). Liquid coming back in through an outlet brings no momentum of its own (the")
+    w("# backflow guard of flow/src/boundary.cpp); without it the inflow at a slit grew without bound")
+    w("# once the plume reached the top.")
+    for face, axis in (("x_lo", "y"), ("x_hi", "y"), ("y_lo", "x"), ("y_hi", "x")):
+        a, b = p["slit"][axis]
+        w("[[outlet]]")
+        w('face = "%s"' % face)
+        w("lo = [%s, %s]" % (num(a), num(p["slit_z"])))
+        w("hi = [%s, %s]" % (num(b), num(p["H"])))
+        w("pressure = 0.0")
+        w("")
 
 
 def case_toml(p, title, command, post, run):
@@ -133,11 +157,13 @@ def case_toml(p, title, command, post, run):
     h = p["h"]
     cells = "%s mm cells" % txt(1e3 * h[0]) if max(h) - min(h) <= 1e-9 * max(h) else "cells of %s x %s x %s mm" % tuple(
         txt(1e3 * x) for x in h)
+    sides = ("periodic sides (x and y), a no-slip bottom and a pressure outlet over the top: a "
+             "homogeneous swarm, no walls around it" if p["periodic"] else
+             "no-slip walls at the sides and the bottom, a free-slip top (the free surface), and the "
+             "seed's slits (pressure outlets %s high near the top of every side wall, seed §5.3)"
+             % ("one cell" if p["slit_cells"] == 1 else "%d cells" % p["slit_cells"]))
     t += wrapped("bubbly-flow case: %s at %s. %s x %s x %s m (x, y, z; z up), %d x %d x %d cells, water, "
-                 "no-slip walls at the sides and the bottom, a free-slip top (the free surface), and "
-                 "the seed's slits (pressure outlets %s high near the top of every side wall, seed "
-                 "§5.3)." % (title, cells, txt(p["L"]), txt(p["D"]), txt(p["H"]), *p["cells"],
-                             "one cell" if p["slit_cells"] == 1 else "%d cells" % p["slit_cells"]))
+                 "%s." % (title, cells, txt(p["L"]), txt(p["D"]), txt(p["H"]), *p["cells"], sides))
     t += wrapped("LAMMPS side: in.column (%d x %d nozzles %s mm apart, %s mm bubbles, %s cm/s)."
                  % (p["nozzles"], p["nozzles"], txt(1e3 * p["pitch"]), txt(1e3 * p["d"]), txt(1e2 * p["vs"])))
     t += wrapped("Run: %s" % run)
@@ -165,22 +191,13 @@ def case_toml(p, title, command, post, run):
     w('les = "vreman"')
     w("")
     w("[boundary]")
-    w(line('z_hi = "slip"', "free surface"))
-    w("")
-    w("# The seed's slits: a pressure outlet %s high and a third of the width long at the top of"
-      % ("one cell" if p["slit_cells"] == 1 else "%d cells" % p["slit_cells"]))
-    w("# every side wall, through which the liquid the entering and leaving gas displaces flows out and")
-    w("# back (seed §5.3). Liquid coming back in through an outlet brings no momentum of its own (the")
-    w("# backflow guard of flow/src/boundary.cpp); without it the inflow at a slit grew without bound")
-    w("# once the plume reached the top.")
-    for face, axis in (("x_lo", "y"), ("x_hi", "y"), ("y_lo", "x"), ("y_hi", "x")):
-        a, b = p["slit"][axis]
-        w("[[outlet]]")
-        w('face = "%s"' % face)
-        w("lo = [%s, %s]" % (num(a), num(p["slit_z"])))
-        w("hi = [%s, %s]" % (num(b), num(p["H"])))
-        w("pressure = 0.0")
+    if p["periodic"]:
+        for face in ("x_lo", "x_hi", "y_lo", "y_hi"):
+            w('%s = "periodic"' % face)
+        w(line('z_hi = "outlet"', "the liquid the gas displaces leaves and comes back here"))
         w("")
+    else:
+        slits(w, p)
     w("[output]")
     w('directory = "out"')
     w(line("every = %d" % p["every"], "fields every 1 s"))
@@ -203,8 +220,9 @@ def in_column(p, title):
     header = "\n".join(wrapped(
         "LAMMPS side of %s, coupled to bubbly-flow (its case file): %d nozzles (%d x %d) %s mm "
         "apart centred at the bottom release %s mm air bubbles at a superficial gas velocity of %s "
-        "cm/s; bubbles are removed at the free surface." % (title, n * n, n, n, txt(1e3 * p["pitch"]),
-                                                          txt(1e3 * p["d"]), txt(1e2 * p["vs"]))))
+        "cm/s; bubbles are removed at the %s." % (title, n * n, n, n, txt(1e3 * p["pitch"]), txt(1e3 * p["d"]),
+                                                txt(1e2 * p["vs"]),
+                                                "top (the sides are periodic)" if p["periodic"] else "free surface")))
     return header + """
 # Made by scripts/bubbly new-column (the command is in the case file's header); the grid is the
 # case file's alone, so one in.column serves the column at every resolution.
@@ -235,7 +253,7 @@ plugin load ${plugin}
 units si
 atom_style sphere
 atom_modify map array
-boundary f f f
+boundary %(boundary)s
 comm_modify vel yes
 # read_restart's '*': the largest step found, the newest complete pair (coupler/checkpoint.h)
 if "${resume} == 0" then "region column block 0 %(L)s 0 %(D)s 0 %(H)s" "create_box 1 column" &
@@ -255,7 +273,7 @@ fix sparger all bubble/inject diameter %(d)s density 1.0 square %(n)d %(pitch)s 
 # the liquid's density, viscosity and gravity come from the case file ([fluid]) through the
 # handshake; the surface tension only the bubbles need
 fix forces all bubble/forces surface_tension %(sigma)s integrator euler swarm ${swarm} couple couple
-fix walls all bubble/wall all
+fix walls all bubble/wall %(walls)s
 fix dsmc all dsmc/bubble seed ${seed}
 variable holdup equal f_couple[5]/(%(L)s*%(D)s*%(H)s)
 # the bubbles' mean rise velocity, and the liquid's at them and their slip (f_forces[5], [6]):
@@ -267,7 +285,8 @@ thermo ${bubbly_progress}
 # a resumed run goes on to the same final step as an uninterrupted one
 run ${bubbly_end} upto
 if "${dump} == 1" then "write_dump all custom column.bubbles id x y z vx vy vz modify sort id format float %%.17g"
-""" % dict(n=n, vs=num(p["vs"]), L=num(p["L"]), D=num(p["D"]),
+""" % dict(n=n, boundary="p p f" if p["periodic"] else "f f f", walls="zlo zhi" if p["periodic"] else "all",
+           vs=num(p["vs"]), L=num(p["L"]), D=num(p["D"]),
            H=num(p["H"]), scope=num(p["scope"]), shell=num(p["shell"]), column_mm=txt(1e3 * p["column"]),
            d=num(p["d"]), pitch=num(p["pitch"]), cx=num(p["L"] / 2), cy=num(p["D"] / 2), z0=num(p["z0"]),
            release=num(p["release"]), jitter=num(p["jitter"]), column=num(p["column"]),

@@ -304,6 +304,14 @@ endfunction()
 bubbly_coupled_sparger_check(coupling_sparger_t1 bubble-column-t1 case-10mm.toml 400)
 bubbly_coupled_sparger_check(coupling_sparger_t2_rate sparger-t2 case.toml 200)
 
+# a homogeneous swarm on periodic sides: the slip against the swarm drag balance at two gas
+# fractions, the same rows on two layouts
+add_test(NAME coupling_periodic_swarm
+         COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/periodic_swarm.py
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
+                 --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/periodic-swarm)
+set_tests_properties(coupling_periodic_swarm PROPERTIES LABELS "mpi;regression" TIMEOUT 900)
+
 # the column generator: the seed's columns (T1, T2, P1-P3) are what it writes, their numbers are
 # the seed's tables, bad arguments are named, and a small generated column runs and delivers its gas
 add_test(NAME coupling_new_column

@@ -4,9 +4,9 @@ against the cases made with it.
 
   new_column.py --flow FLOW --root REPO
 
-1. The seed's columns: each committed column case says in its header the command that made it
-   ("Made by:"); run again, it must write the same bytes (case file and in.column), so T1, T2
-   and P1-P3 are instances of the generator and nothing was edited by hand after it.
+1. Every generated case (the seed's columns, the periodic swarm) says in its header the command
+   that made it ("Made by:"); run again, it must write the same bytes (case file and in.column),
+   so T1, T2 and P1-P3 are instances of the generator and nothing was edited by hand after it.
 2. Their numbers against the seed's tables, read from the files (an independent statement of
    what they must be): Table 7 (T1, T2), Table 9 (P2) and Table 11 (T1, P1, P3): size, nozzle
    count and pitch, bubble diameter, superficial velocity, cell size and cell count; the slits a
@@ -87,18 +87,25 @@ def main():
         repo = os.path.join(work, "repo")
         os.makedirs(repo)
         os.symlink(os.path.join(root, "scripts"), os.path.join(repo, "scripts"))
+        # 1. every case the generator made (its header says so), made again: the same bytes
+        for directory in sorted(os.listdir(os.path.join(root, "cases"))):
+            if not os.path.isdir(os.path.join(root, "cases", directory)):
+                continue
+            for name in sorted(os.listdir(os.path.join(root, "cases", directory))):
+                case = os.path.join(root, "cases", directory, name)
+                if not name.endswith(".toml") or "Made by: scripts/bubbly new-column" not in open(case).read():
+                    continue
+                # the recorded command, typed at the root of a checkout whose scripts/ is this one's
+                cmd = made_by(case)
+                p = subprocess.run(cmd, cwd=repo, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                same = p.returncode == 0 and all(
+                    open(os.path.join(repo, "cases", directory, f)).read() ==
+                    open(os.path.join(root, "cases", directory, f)).read() for f in (name, "in.column"))
+                check(same, "%s/%s: its 'Made by' command writes it again byte for byte%s"
+                      % (directory, name, "" if same else ":\n" + p.stdout))
         for directory, name, size, nozzles, pitch, d, vs, cell, count, slit in SEED:
             case = os.path.join(root, "cases", directory, name)
             where = "%s/%s" % (directory, name)
-            # 1. made again, the same bytes: the recorded command, typed at the root of a
-            # checkout whose scripts/ is this one's
-            cmd = made_by(case)
-            p = subprocess.run(cmd, cwd=repo, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-            same = p.returncode == 0 and all(
-                open(os.path.join(repo, "cases", directory, f)).read() ==
-                open(os.path.join(root, "cases", directory, f)).read() for f in (name, "in.column"))
-            check(same, "%s: its 'Made by' command writes it again byte for byte%s"
-                  % (where, "" if same else ":\n" + p.stdout))
             # 2. against the seed's tables
             c = tomllib.load(open(case, "rb"))
             lo, hi = c["domain"]["lo"], c["domain"]["hi"]
