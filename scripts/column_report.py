@@ -46,29 +46,32 @@ class Column:
         self.bubble_volume = None if self.diameter is None else np.pi / 6 * self.diameter ** 3
 
 
-def lammps_thermo(path):
-    """(time, atoms, inserted, rise, liquid, slip) rows of in.column's thermo output (nan for a
-    column the log does not have)."""
+def thermo(path):
+    """every thermo row of a LAMMPS log whose columns start with Step and Time, as a dict by
+    column name (the runs one after another)"""
     rows, names = [], None
     for line in open(path):
         words = line.split()
-        if words[:3] == ["Step", "Time", "Atoms"]:
+        if words[:2] == ["Step", "Time"]:
             names = words
             continue
         if names and len(words) == len(names):
             try:
-                values = [float(w) for w in words]
+                rows.append(dict(zip(names, map(float, words))))
             except ValueError:
                 names = None
-                continue
-            def column(name):
-                return values[names.index(name)] if name in names else float("nan")
-            # the mean rise velocity, and (fix bubble/forces) the liquid's at the bubbles and slip
-            rows.append((values[1], values[2], values[names.index("f_sparger[1]")],
-                         column("c_rise"), column("f_forces[5]"), column("f_forces[6]")))
         elif names and words[:1] == ["Loop"]:
             names = None
     return rows
+
+
+def lammps_thermo(path):
+    """(time, atoms, inserted, rise, liquid, slip) rows of in.column's thermo output (nan for a
+    column the log does not have)."""
+    nan = float("nan")
+    # the mean rise velocity, and (fix bubble/forces) the liquid's at the bubbles and slip
+    return [(r["Time"], r["Atoms"], r["f_sparger[1]"], r.get("c_rise", nan), r.get("f_forces[5]", nan),
+             r.get("f_forces[6]", nan)) for r in thermo(path) if "Atoms" in r]
 
 
 def budget(out, start, seed_bubbles=None, diameter=None):

@@ -13,24 +13,7 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
 from bubbly_column import terminal_velocity  # noqa: E402
-from column_report import Column  # noqa: E402
-
-
-def thermo(path):
-    rows, names = [], None
-    for line in open(path):
-        words = line.split()
-        if words[:3] == ["Step", "Time", "Atoms"]:
-            names = words
-            continue
-        if names and len(words) == len(names):
-            try:
-                rows.append(dict(zip(names, map(float, words))))
-            except ValueError:
-                names = None
-        elif names and words[:1] == ["Loop"]:
-            names = None
-    return rows
+from column_report import Column, thermo  # noqa: E402
 
 
 def main():

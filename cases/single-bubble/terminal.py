@@ -13,21 +13,8 @@ import re
 import sys
 
 
-def history(log):
-    rows, header = [], None
-    for line in open(log):
-        words = line.split()
-        if words[:2] == ["Step", "Time"]:
-            header = words
-            continue
-        if header and len(words) == len(header):
-            try:
-                rows.append(dict(zip(header, map(float, words))))
-            except ValueError:
-                header = None
-        elif header and words[:1] == ["Loop"]:
-            header = None
-    return rows
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from column_report import thermo as history  # noqa: E402  (every thermo row, by column name)
 
 
 def main():
