@@ -1,4 +1,4 @@
-add_library(bubbly_flow_input STATIC src/input.cpp src/case.cpp)
+add_library(bubbly_flow_input STATIC src/input/input.cpp src/input/case.cpp)
 target_include_directories(bubbly_flow_input PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(bubbly_flow_input SYSTEM PUBLIC ${TOMLPP_INCLUDE})
 target_link_libraries(bubbly_flow_input PUBLIC bubbly_coupler PRIVATE bubbly_warnings)
@@ -8,26 +8,27 @@ find_package(Belos REQUIRED)
 find_package(MueLu REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 
-# the grid layer both libraries below need: halo exchange and the multigrid pressure preconditioner
-add_library(bubbly_flow_grid STATIC src/halo.cpp src/multigrid.cpp)
+# the grid layer both libraries below need: halo exchange (grid/) and the multigrid pressure
+# preconditioner (solver/, built here because the Trilinos solve and the projection both use it)
+add_library(bubbly_flow_grid STATIC src/grid/halo.cpp src/solver/multigrid.cpp)
 target_include_directories(bubbly_flow_grid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bubbly_flow_grid PUBLIC bubbly_coupler PRIVATE bubbly_warnings)
 
 # Trilinos headers stay in pressure_solver.cpp and linear_system.cpp alone (each such unit costs ~20 s to compile)
-add_library(bubbly_trilinos STATIC src/pressure_solver.cpp src/linear_system.cpp)
+add_library(bubbly_trilinos STATIC src/solver/pressure_solver.cpp src/solver/linear_system.cpp)
 target_include_directories(bubbly_trilinos PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(bubbly_trilinos SYSTEM PRIVATE ${Tpetra_INCLUDE_DIRS} ${Belos_INCLUDE_DIRS}
                                                           ${MueLu_INCLUDE_DIRS})
 target_link_libraries(bubbly_trilinos PUBLIC bubbly_flow_grid bubbly_coupler
                       PRIVATE ${MueLu_LIBRARIES} ${Belos_LIBRARIES} ${Tpetra_LIBRARIES} bubbly_warnings)
 
-add_library(bubbly_flow STATIC src/boundary.cpp src/projection.cpp src/simple.cpp
-            src/output.cpp src/averages.cpp src/coupling_fields.cpp)
+add_library(bubbly_flow STATIC src/grid/boundary.cpp src/solver/projection.cpp src/solver/simple.cpp
+            src/output/output.cpp src/output/averages.cpp src/coupling/coupling_fields.cpp)
 target_include_directories(bubbly_flow PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(bubbly_flow SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(bubbly_flow PUBLIC bubbly_trilinos bubbly_coupler ${HDF5_C_LIBRARIES}
                       PRIVATE bubbly_warnings)
 
-add_executable(bubbly-flow src/main.cpp)
+add_executable(bubbly-flow src/app/main.cpp)
 target_include_directories(bubbly-flow SYSTEM PRIVATE ${CLI11_INCLUDE})
 target_link_libraries(bubbly-flow PRIVATE bubbly_flow bubbly_flow_input bubbly_coupler bubbly_warnings)

@@ -139,7 +139,7 @@ def slits(w, p):
       % ("one cell" if p["slit_cells"] == 1 else "%d cells" % p["slit_cells"]))
     w("# every side wall, through which the liquid the entering and leaving gas displaces flows out and")
     w("# back (seed §5.3). Liquid coming back in through an outlet brings no momentum of its own (the")
-    w("# backflow guard of flow/src/boundary.cpp); without it the inflow at a slit grew without bound")
+    w("# backflow guard of flow/src/grid/boundary.cpp); without it the inflow at a slit grew without bound")
     w("# once the plume reached the top.")
     for face, axis in (("x_lo", "y"), ("x_hi", "y"), ("y_lo", "x"), ("y_hi", "x")):
         a, b = p["slit"][axis]

@@ -3,7 +3,7 @@
 
 #include <fstream>
 
-#include "case.h"
+#include "input/case.h"
 
 using bubbly::flow::InputError;
 using bubbly::flow::read_case;

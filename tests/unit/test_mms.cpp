@@ -10,7 +10,7 @@
 #include <cstdio>
 
 #include "bubbly/coupler/decomposition.h"
-#include "projection.h"
+#include "solver/projection.h"
 
 using namespace bubbly;
 

@@ -1,4 +1,4 @@
-// The geometric multigrid preconditioner of the pressure equation (flow/src/multigrid.h):
+// The geometric multigrid preconditioner of the pressure equation (flow/src/solver/multigrid.h):
 // - as a stationary iteration x += M (b - A x) it converges at a grid-independent rate on a
 //   variable-coefficient problem with an odd grid (regular: an outlet on any face; singular:
 //   walls only);
@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "bubbly/coupler/decomposition.h"
-#include "multigrid.h"
+#include "solver/multigrid.h"
 
 using namespace bubbly;
 using flow::GeometricMultigrid;

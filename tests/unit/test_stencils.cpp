@@ -1,7 +1,7 @@
 // Pointwise stencils against hand-computed values.
 #include <gtest/gtest.h>
 
-#include "stencils.h"
+#include "grid/stencils.h"
 
 using namespace bubbly::flow::stencil;
 

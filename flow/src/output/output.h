@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "field.h"
+#include "grid/field.h"
 
 namespace bubbly::flow {
 

@@ -1,6 +1,6 @@
-#include "pressure_solver.h"
+#include "solver/pressure_solver.h"
 
-#include "belos_solve.h"
+#include "solver/belos_solve.h"
 
 #include <BelosSolverFactory.hpp>
 #include <BelosTpetraAdapter.hpp>
@@ -13,9 +13,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "boundary.h"
-#include "halo.h"
-#include "multigrid.h"
+#include "grid/boundary.h"
+#include "grid/halo.h"
+#include "solver/multigrid.h"
 
 namespace bubbly::flow {
 

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "boundary.h"
+#include "grid/boundary.h"
 #include "bubbly/coupler/grid.h"
 #include "bubbly/coupler/handshake.h"
-#include "input.h"
+#include "input/input.h"
 
 namespace bubbly::flow {
 

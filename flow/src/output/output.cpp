@@ -1,4 +1,4 @@
-#include "output.h"
+#include "output/output.h"
 
 #include <hdf5.h>
 

@@ -1,4 +1,4 @@
-#include "multigrid.h"
+#include "solver/multigrid.h"
 
 #include <algorithm>
 #include <cmath>

@@ -10,7 +10,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "projection.h"
+#include "solver/projection.h"
 
 namespace bubbly::flow {
 

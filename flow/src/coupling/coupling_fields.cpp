@@ -1,5 +1,5 @@
 // The liquid side of the coupling: see coupling_fields.h.
-#include "coupling_fields.h"
+#include "coupling/coupling_fields.h"
 
 #include <algorithm>
 #include <array>

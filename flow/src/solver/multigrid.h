@@ -28,8 +28,8 @@
 #include <memory>
 #include <vector>
 
-#include "field.h"
-#include "halo.h"
+#include "grid/field.h"
+#include "grid/halo.h"
 
 namespace bubbly::flow {
 

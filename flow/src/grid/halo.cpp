@@ -1,4 +1,4 @@
-#include "halo.h"
+#include "grid/halo.h"
 
 #include <algorithm>
 #include <stdexcept>

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "pressure_solver.h"
+#include "solver/pressure_solver.h"
 
 namespace bubbly::flow {
 

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "output.h"
+#include "output/output.h"
 
 namespace bubbly::flow {
 

@@ -1,4 +1,4 @@
-#include "boundary.h"
+#include "grid/boundary.h"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "averages.h"
+#include "output/averages.h"
 
 #include <stdexcept>
 

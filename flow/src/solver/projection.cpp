@@ -1,10 +1,10 @@
-#include "projection.h"
+#include "solver/projection.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
-#include "stencils.h"
+#include "grid/stencils.h"
 
 namespace bubbly::flow {
 

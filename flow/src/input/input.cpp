@@ -1,4 +1,4 @@
-#include "input.h"
+#include "input/input.h"
 
 #include <algorithm>
 #include <filesystem>

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "bubbly/coupler/coupler.h"
-#include "case.h"
-#include "projection.h"
+#include "input/case.h"
+#include "solver/projection.h"
 
 namespace bubbly::flow {
 

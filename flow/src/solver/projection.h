@@ -12,11 +12,11 @@
 #include <utility>
 #include <vector>
 
-#include "boundary.h"
-#include "field.h"
-#include "halo.h"
-#include "linear_system.h"
-#include "pressure_solver.h"
+#include "grid/boundary.h"
+#include "grid/field.h"
+#include "grid/halo.h"
+#include "solver/linear_system.h"
+#include "solver/pressure_solver.h"
 
 namespace bubbly::flow {
 

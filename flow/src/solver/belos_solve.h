@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "pressure_solver.h"
+#include "solver/pressure_solver.h"
 
 namespace bubbly::flow {
 

@@ -1,6 +1,6 @@
-#include "linear_system.h"
+#include "solver/linear_system.h"
 
-#include "belos_solve.h"
+#include "solver/belos_solve.h"
 
 #include <BelosSolverFactory.hpp>
 #include <BelosTpetraAdapter.hpp>

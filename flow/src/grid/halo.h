@@ -9,7 +9,7 @@
 #include <array>
 #include <vector>
 
-#include "field.h"
+#include "grid/field.h"
 
 namespace bubbly::flow {
 

@@ -1,4 +1,4 @@
-#include "case.h"
+#include "input/case.h"
 
 #include <algorithm>
 #include <cmath>

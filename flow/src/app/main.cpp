@@ -18,14 +18,14 @@
 
 #include <unistd.h>
 
-#include "averages.h"
+#include "output/averages.h"
 #include "bubbly/coupler/checkpoint.h"
 #include "bubbly/coupler/coupler.h"
 #include "bubbly/coupler/decomposition.h"
-#include "case.h"
-#include "coupling_fields.h"
-#include "output.h"
-#include "projection.h"
+#include "input/case.h"
+#include "coupling/coupling_fields.h"
+#include "output/output.h"
+#include "solver/projection.h"
 
 #ifndef BUBBLY_VERSION
 #define BUBBLY_VERSION "unknown"

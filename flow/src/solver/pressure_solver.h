@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "field.h"
+#include "grid/field.h"
 
 namespace bubbly::flow {
 
