@@ -18,6 +18,7 @@
 #include "error.h"
 #include "filter/polynomial_filter.h"
 #include "fix_bubble_forces.h"
+#include "keywords.h"
 #include "input.h"
 #include "lammps.h"
 #include "modify.h"
@@ -55,48 +56,29 @@ FixBubbleCouple::FixBubbleCouple(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
       error->all(FLERR, fmt::format("Illegal fix bubble/couple {}: empty list", keyword));
     return v;
   };
-  int iarg = 3;
-  while (iarg < narg) {
-    const std::string key = arg[iarg];
-    if (iarg + 2 > narg)
-      error->all(FLERR, fmt::format("Illegal fix bubble/couple command: {} needs a value", key));
+  bubbly::lammps::Keywords kw(lmp, "fix bubble/couple", narg, arg, 3,
+                              "valid keywords: substeps, watchdog, selftest, fields_out, "
+                              "fields_in, filter, bubbles_out");
+  while (kw.more()) {
+    const std::string key = kw.next();
     if (key == "substeps") {
-      substeps_ = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (substeps_ < 1)
-        error->all(FLERR, fmt::format("Illegal fix bubble/couple substeps {}: must be >= 1",
-                                      arg[iarg + 1]));
+      substeps_ = kw.integer(0, 1);
     } else if (key == "watchdog") {
-      watchdog_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      watchdog_ = kw.positive();  // s
       watchdog_stated_ = true;
-      if (!(watchdog_ > 0))
-        error->all(FLERR, fmt::format("Illegal fix bubble/couple watchdog {}: must be > 0 s",
-                                      arg[iarg + 1]));
     } else if (key == "selftest") {
-      const std::string v = arg[iarg + 1];
-      if (v != "yes" && v != "no")
-        error->all(FLERR, fmt::format("Illegal fix bubble/couple selftest {}: use yes or no", v));
-      selftest_ = v == "yes";
+      selftest_ = kw.yes_no();
     } else if (key == "fields_out") {
-      fields_out_ = field_list("fields_out", arg[iarg + 1]);
+      fields_out_ = field_list("fields_out", kw.value());
     } else if (key == "fields_in") {
-      fields_in_ = field_list("fields_in", arg[iarg + 1]);
+      fields_in_ = field_list("fields_in", kw.value());
     } else if (key == "bubbles_out") {
-      const std::string v = arg[iarg + 1];
-      if (v != "yes" && v != "no")
-        error->all(FLERR, fmt::format("Illegal fix bubble/couple bubbles_out {}: use yes or no", v));
-      bubbles_out_ = v == "yes";
+      bubbles_out_ = kw.yes_no();
     } else if (key == "filter") {
-      filter_width_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(filter_width_ > 0))
-        error->all(FLERR, fmt::format("Illegal fix bubble/couple filter {}: the kernel half-width "
-                                      "must be > 0 m",
-                                      arg[iarg + 1]));
+      filter_width_ = kw.positive();  // the kernel half-width, m
     } else {
-      error->all(FLERR, fmt::format("Illegal fix bubble/couple keyword '{}'; valid keywords: "
-                                    "substeps, watchdog, selftest, fields_out, fields_in, filter, bubbles_out",
-                                    key));
+      kw.unknown();
     }
-    iarg += 2;
   }
   if (selftest_ && cpl::total_components(fields_in_) < cpl::contract::kSelftestDeposits)
     error->all(FLERR, fmt::format("Fix bubble/couple selftest deposits {} components; fields_in "

@@ -10,6 +10,7 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_bubble_couple.h"
+#include "keywords.h"
 #include "modify.h"
 #include "update.h"
 #include "utils.h"
@@ -27,111 +28,55 @@ const char *kUsage =
 }
 
 FixBubbleForces::FixBubbleForces(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, narg, arg) {
-  auto need = [&](int iarg, int n) {
-    if (iarg + n >= narg)
-      error->all(FLERR, fmt::format("Illegal fix bubble/forces: '{}' needs {} value(s); {}",
-                                    arg[iarg], n, kUsage));
-  };
-  auto positive = [&](const char *key, const char *text) {
-    const double v = utils::numeric(FLERR, text, false, lmp);
-    if (!(v > 0))
-      error->all(FLERR, fmt::format("Illegal fix bubble/forces {} {}: must be > 0", key, text));
-    return v;
-  };
-  auto yes_no = [&](const char *key, const char *text) {
-    if (strcmp(text, "yes") == 0) return true;
-    if (strcmp(text, "no") == 0) return false;
-    error->all(FLERR, fmt::format("Illegal fix bubble/forces {} {}: use yes or no", key, text));
-    return false;
-  };
-  for (int iarg = 3; iarg < narg;) {
-    const std::string key = arg[iarg];
+  bubbly::lammps::Keywords kw(lmp, "fix bubble/forces", narg, arg, 3,
+                              std::string("expected ") + kUsage);
+  while (kw.more()) {
+    const std::string key = kw.next();
     if (key == "liquid_density") {
-      need(iarg, 1);
-      rho_l_ = positive("liquid_density", arg[iarg + 1]);
+      rho_l_ = kw.positive();
       stated_rho_ = true;
-      iarg += 2;
     } else if (key == "viscosity") {
-      need(iarg, 1);
-      mu_l_ = positive("viscosity", arg[iarg + 1]);
+      mu_l_ = kw.positive();
       stated_mu_ = true;
-      iarg += 2;
     } else if (key == "surface_tension") {
-      need(iarg, 1);
-      sigma_ = positive("surface_tension", arg[iarg + 1]);
-      iarg += 2;
+      sigma_ = kw.positive();
     } else if (key == "gravity") {
-      need(iarg, 3);
-      for (int d = 0; d < 3; ++d)
-        gravity_[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
+      for (int d = 0; d < 3; ++d) gravity_[d] = kw.number(d);
       stated_gravity_ = true;
-      iarg += 4;
     } else if (key == "integrator") {
-      need(iarg, 1);
-      const std::string v = arg[iarg + 1];
-      if (v != "euler" && v != "rk4")
-        error->all(FLERR,
-                   fmt::format("Illegal fix bubble/forces integrator {}: use euler or rk4", v));
-      rk4_ = v == "rk4";
-      iarg += 2;
+      rk4_ = kw.choice({"euler", "rk4"}) == "rk4";
     } else if (key == "drag") {
-      need(iarg, 1);
-      const std::string v = arg[iarg + 1];
+      const std::string v = kw.choice({"pure", "slightly_contaminated", "contaminated", "none"});
       if (v == "pure")
         drag_ = cl::DragVariant::pure;
       else if (v == "slightly_contaminated")
         drag_ = cl::DragVariant::slightly_contaminated;
       else if (v == "contaminated")
         drag_ = cl::DragVariant::contaminated;
-      else if (v == "none")
-        drag_on_ = false;
       else
-        error->all(FLERR, fmt::format("Illegal fix bubble/forces drag {}: use pure, "
-                                      "slightly_contaminated, contaminated or none",
-                                      v));
-      iarg += 2;
+        drag_on_ = false;
     } else if (key == "swarm") {
-      need(iarg, 1);
-      const std::string v = arg[iarg + 1];
       // yes: the other bubbles' gas (the default); local: the grid's gas fraction at the bubble,
       // its own share included, as a filtered Euler-Lagrange code reads it
-      if (v != "yes" && v != "local" && v != "no")
-        error->all(FLERR, fmt::format("Illegal fix bubble/forces swarm {}: use yes, local or no", v));
+      const std::string v = kw.choice({"yes", "local", "no"});
       swarm_ = v != "no";
       swarm_local_ = v == "local";
-      iarg += 2;
     } else if (key == "lift") {
-      need(iarg, 1);
-      lift_ = yes_no("lift", arg[iarg + 1]);
-      iarg += 2;
+      lift_ = kw.yes_no();
     } else if (key == "virtual_mass") {
-      need(iarg, 1);
-      cvm_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(cvm_ >= 0))
-        error->all(FLERR, fmt::format("Illegal fix bubble/forces virtual_mass {}: must be >= 0",
-                                      arg[iarg + 1]));
-      iarg += 2;
+      cvm_ = kw.nonnegative();
     } else if (key == "wall_lubrication") {
-      need(iarg, 1);
-      const std::string v = arg[iarg + 1];
+      const std::string v = kw.choice({"tomiyama1998", "frank2008", "none"});
       if (v == "tomiyama1998")
         wall_form_ = cl::WallCoefficient::tomiyama1998;
       else if (v == "frank2008")
         wall_form_ = cl::WallCoefficient::frank2008;
-      else if (v == "none")
-        wall_ = false;
       else
-        error->all(FLERR, fmt::format("Illegal fix bubble/forces wall_lubrication {}: use "
-                                      "tomiyama1998, frank2008 or none",
-                                      v));
-      iarg += 2;
+        wall_ = false;
     } else if (key == "couple") {
-      need(iarg, 1);
-      couple_id_ = utils::strdup(arg[iarg + 1]);
-      iarg += 2;
+      couple_id_ = utils::strdup(kw.value());
     } else {
-      error->all(FLERR,
-                 fmt::format("Illegal fix bubble/forces keyword '{}': expected {}", key, kUsage));
+      kw.unknown();
     }
   }
   // the liquid's density, viscosity and gravity come from bubbly-flow's case file when coupled

@@ -18,6 +18,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "keywords.h"
 #include "modify.h"
 #include "neighbor.h"
 #include "update.h"
@@ -169,151 +170,78 @@ class AcceptedSet {
 FixBubbleInject::FixBubbleInject(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, narg, arg) {
   double flow = -1, superficial = -1;
   bool have_nozzles = false;
-  auto need = [&](int iarg, int n) {
-    if (iarg + n >= narg)
-      error->all(FLERR, fmt::format("Illegal fix bubble/inject: '{}' needs {} value(s); {}",
-                                    arg[iarg], n, kUsage));
-  };
-  auto positive = [&](const char *key, const char *text) {
-    const double value = utils::numeric(FLERR, text, false, lmp);
-    if (!(value > 0))
-      error->all(FLERR, fmt::format("Illegal fix bubble/inject {} {}: must be > 0", key, text));
-    return value;
-  };
-  auto nonnegative = [&](const char *key, const char *text) {
-    const double value = utils::numeric(FLERR, text, false, lmp);
-    if (!(value >= 0))
-      error->all(FLERR, fmt::format("Illegal fix bubble/inject {} {}: must be >= 0", key, text));
-    return value;
-  };
+  bubbly::lammps::Keywords kw(lmp, "fix bubble/inject", narg, arg, 3,
+                              std::string("expected ") + kUsage);
   std::vector<std::string> square;
-  for (int iarg = 3; iarg < narg;) {
-    const std::string key = arg[iarg];
+  while (kw.more()) {
+    const std::string key = kw.next();
     if (key == "diameter") {
-      need(iarg, 1);
-      diameter_ = positive("diameter", arg[iarg + 1]);
-      iarg += 2;
+      diameter_ = kw.positive();
     } else if (key == "density") {
-      need(iarg, 1);
-      density_ = positive("density", arg[iarg + 1]);
-      iarg += 2;
+      density_ = kw.positive();
     } else if (key == "type") {
-      need(iarg, 1);
-      type_ = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (type_ < 1 || type_ > atom->ntypes)
-        error->all(FLERR, fmt::format("Illegal fix bubble/inject type {}: must be 1..{}",
-                                      arg[iarg + 1], atom->ntypes));
-      iarg += 2;
+      type_ = kw.integer(0, 1);
+      if (type_ > atom->ntypes) kw.fail(0, fmt::format("must be 1..{}", atom->ntypes));
     } else if (key == "square") {
-      need(iarg, 5);
-      square.assign(arg + iarg + 1, arg + iarg + 6);
+      for (int k = 0; k < 5; ++k) square.emplace_back(kw.value(k));
       have_nozzles = true;
-      iarg += 6;
     } else if (key == "file") {
-      need(iarg, 1);
-      read_nozzle_file(arg[iarg + 1]);
+      read_nozzle_file(kw.value());
       have_nozzles = true;
-      iarg += 2;
     } else if (key == "nozzle") {
       // one nozzle with its direction; the keyword may be repeated
-      need(iarg, 6);
       std::array<double, 3> p, n;
       for (int d = 0; d < 3; ++d) {
-        p[std::size_t(d)] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
-        n[std::size_t(d)] = utils::numeric(FLERR, arg[iarg + 4 + d], false, lmp);
+        p[std::size_t(d)] = kw.number(d);
+        n[std::size_t(d)] = kw.number(3 + d);
       }
       const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
       if (!(len > 0))
         error->all(FLERR,
                    fmt::format("Illegal fix bubble/inject nozzle {}: its direction {} {} {} "
                                "is zero",
-                               nozzles_.size() + 1, arg[iarg + 4], arg[iarg + 5], arg[iarg + 6]));
+                               nozzles_.size() + 1, kw.value(3), kw.value(4), kw.value(5)));
       for (double &c : n) c /= len;
       file_directions_.resize(nozzles_.size(), {0, 0, 0});
       nozzles_.push_back(p);
       file_directions_.push_back(n);
       have_nozzles = true;
-      iarg += 7;
     } else if (key == "flow") {
-      need(iarg, 1);
-      flow = positive("flow", arg[iarg + 1]);
-      iarg += 2;
+      flow = kw.positive();
     } else if (key == "superficial") {
-      need(iarg, 1);
-      superficial = positive("superficial", arg[iarg + 1]);
-      iarg += 2;
+      superficial = kw.positive();
     } else if (key == "velocity") {
-      need(iarg, 3);
-      for (int d = 0; d < 3; ++d)
-        velocity_[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
-      iarg += 4;
+      for (int d = 0; d < 3; ++d) velocity_[d] = kw.number(d);
     } else if (key == "direction") {
-      need(iarg, 3);
-      for (int d = 0; d < 3; ++d)
-        direction_[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
+      for (int d = 0; d < 3; ++d) direction_[d] = kw.number(d);
       const double len = std::sqrt(direction_[0] * direction_[0] + direction_[1] * direction_[1] +
                                    direction_[2] * direction_[2]);
       if (!(len > 0))
         error->all(FLERR, fmt::format("Illegal fix bubble/inject direction {} {} {}: must not be "
                                       "zero",
-                                      arg[iarg + 1], arg[iarg + 2], arg[iarg + 3]));
+                                      kw.value(0), kw.value(1), kw.value(2)));
       for (double &c : direction_) c /= len;
-      iarg += 4;
     } else if (key == "speed") {
-      need(iarg, 1);
-      speed_ = nonnegative("speed", arg[iarg + 1]);
-      iarg += 2;
+      speed_ = kw.nonnegative();
     } else if (key == "velocity_spread") {
-      need(iarg, 1);
-      spread_ = nonnegative("velocity_spread", arg[iarg + 1]);
-      iarg += 2;
+      spread_ = kw.nonnegative();
     } else if (key == "remove_outside") {
-      need(iarg, 1);
-      const std::string value = arg[iarg + 1];
-      if (value != "yes" && value != "no")
-        error->all(FLERR, fmt::format("Illegal fix bubble/inject remove_outside {}: expected yes "
-                                      "or no",
-                                      value));
-      remove_outside_ = value == "yes";
-      iarg += 2;
+      remove_outside_ = kw.yes_no();
     } else if (key == "every") {
-      need(iarg, 1);
-      every_ = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (every_ < 1)
-        error->all(FLERR,
-                   fmt::format("Illegal fix bubble/inject every {}: must be >= 1", arg[iarg + 1]));
-      iarg += 2;
+      every_ = kw.integer(0, 1);
     } else if (key == "jitter") {
-      need(iarg, 1);
-      jitter_ = nonnegative("jitter", arg[iarg + 1]);
-      iarg += 2;
+      jitter_ = kw.nonnegative();
     } else if (key == "column") {
-      need(iarg, 1);
-      column_ = nonnegative("column", arg[iarg + 1]);
-      iarg += 2;
+      column_ = kw.nonnegative();
     } else if (key == "tries") {
-      need(iarg, 1);
-      tries_ = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (tries_ < 1)
-        error->all(FLERR,
-                   fmt::format("Illegal fix bubble/inject tries {}: must be >= 1", arg[iarg + 1]));
-      iarg += 2;
+      tries_ = kw.integer(0, 1);
     } else if (key == "seed") {
-      need(iarg, 1);
-      const int s = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (s <= 0)
-        error->all(FLERR,
-                   fmt::format("Illegal fix bubble/inject seed {}: must be > 0", arg[iarg + 1]));
-      seed_ = unsigned(s);
-      iarg += 2;
+      seed_ = unsigned(kw.integer(0, 1));
     } else if (key == "remove_above") {
-      need(iarg, 1);
       remove_ = true;
-      remove_above_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      iarg += 2;
+      remove_above_ = kw.number();
     } else {
-      error->all(FLERR,
-                 fmt::format("Illegal fix bubble/inject keyword '{}': expected {}", key, kUsage));
+      kw.unknown();
     }
   }
   if (diameter_ <= 0 || density_ <= 0 || !have_nozzles || (flow < 0) == (superficial < 0))

@@ -15,6 +15,7 @@
 #include "error.h"
 #include "fix_bubble_forces.h"
 #include "force.h"
+#include "keywords.h"
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
@@ -36,63 +37,44 @@ FixDSMCBubble::FixDSMCBubble(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, nar
   if (s <= 0)
     error->all(FLERR, fmt::format("Illegal fix dsmc/bubble seed {}: must be > 0", arg[4]));
   seed_ = unsigned(s);
-  for (int iarg = 5; iarg < narg; iarg += 2) {
-    if (iarg + 1 >= narg)
-      error->all(FLERR, fmt::format("Illegal fix dsmc/bubble: keyword {} needs a value; {}",
-                                    arg[iarg], usage));
-    if (strcmp(arg[iarg], "collision") == 0) {
-      const std::string m = arg[iarg + 1];
-      if (m == "seed")
-        model_ = Model::seed;
-      else if (m == "impact")
-        model_ = Model::impact;
-      else
-        error->all(FLERR, fmt::format("Illegal fix dsmc/bubble collision {}: expected seed "
-                                      "(Algorithm 3.1) or impact",
-                                      m));
-    } else if (strcmp(arg[iarg], "local_step") == 0) {
-      local_step_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+  bubbly::lammps::Keywords kw(lmp, "fix dsmc/bubble", narg, arg, 5,
+                              std::string("valid keywords are collision, local_step, "
+                                          "max_substeps, nearest_neighbour, boundary_nearest, "
+                                          "boundary_momentum; ") +
+                                  usage);
+  while (kw.more()) {
+    const std::string key = kw.next();
+    if (key == "collision") {
+      // seed: Algorithm 3.1; impact: the earlier impact model
+      model_ = kw.choice({"seed", "impact"}) == "seed" ? Model::seed : Model::impact;
+    } else if (key == "local_step") {
+      local_step_ = kw.number();
       if (!(local_step_ > 0 && local_step_ <= 1))
-        error->all(FLERR, fmt::format("Illegal fix dsmc/bubble local_step {}: must be in (0, 1] "
-                                      "(the fraction of a mean free time per sub-step; the seed "
-                                      "uses 1/3)",
-                                      arg[iarg + 1]));
-    } else if (strcmp(arg[iarg], "max_substeps") == 0) {
-      max_substeps_ = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (max_substeps_ < 1)
-        error->all(FLERR, fmt::format("Illegal fix dsmc/bubble max_substeps {}: must be >= 1",
-                                      arg[iarg + 1]));
-    } else if (strcmp(arg[iarg], "nearest_neighbour") == 0) {
-      if (strcmp(arg[iarg + 1], "auto") == 0 || strcmp(arg[iarg + 1], "off") == 0) {
-        nearest_mode_ = strcmp(arg[iarg + 1], "auto") == 0 ? Nearest::automatic : Nearest::off;
+        kw.fail(0, "must be in (0, 1] (the fraction of a mean free time per sub-step; the seed "
+                   "uses 1/3)");
+    } else if (key == "max_substeps") {
+      max_substeps_ = kw.integer(0, 1);
+    } else if (key == "nearest_neighbour") {
+      const std::string first = kw.value();
+      if (first == "auto" || first == "off") {
+        nearest_mode_ = first == "auto" ? Nearest::automatic : Nearest::off;
         continue;
       }
-      if (iarg + 2 >= narg || !utils::is_double(arg[iarg + 1]) || !utils::is_double(arg[iarg + 2]))
-        error->all(FLERR, fmt::format("Illegal fix dsmc/bubble nearest_neighbour {}: expected auto, "
-                                      "off, or the liquid response time TAU_L and viscosity "
-                                      "MU_L (two numbers); {}",
-                                      arg[iarg + 1], usage));
-      tau_liquid_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      mu_liquid_ = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (!kw.more_values(2) || !utils::is_double(kw.value(0)) || !utils::is_double(kw.value(1)))
+        kw.fail(0, std::string("expected auto, off, or the liquid response time TAU_L and "
+                               "viscosity MU_L (two numbers); ") +
+                       usage);
+      tau_liquid_ = kw.number(0);
+      mu_liquid_ = kw.number(1);
       if (!(tau_liquid_ > 0) || !(mu_liquid_ > 0))
         error->all(FLERR, fmt::format("Illegal fix dsmc/bubble nearest_neighbour {} {}: the liquid "
                                       "response time and viscosity must be > 0",
-                                      arg[iarg + 1], arg[iarg + 2]));
+                                      kw.value(0), kw.value(1)));
       nearest_mode_ = Nearest::given;
-      ++iarg;  // three words
-    } else if (strcmp(arg[iarg], "boundary_nearest") == 0 ||
-               strcmp(arg[iarg], "boundary_momentum") == 0) {
-      if (strcmp(arg[iarg + 1], "yes") != 0 && strcmp(arg[iarg + 1], "no") != 0)
-        error->all(FLERR, fmt::format("Illegal fix dsmc/bubble {} {}: expected yes or no",
-                                      arg[iarg], arg[iarg + 1]));
-      (strcmp(arg[iarg], "boundary_nearest") == 0 ? boundary_nearest_ : boundary_momentum_) =
-          strcmp(arg[iarg + 1], "yes") == 0;
+    } else if (key == "boundary_nearest" || key == "boundary_momentum") {
+      (key == "boundary_nearest" ? boundary_nearest_ : boundary_momentum_) = kw.yes_no();
     } else {
-      error->all(FLERR,
-                 fmt::format("Illegal fix dsmc/bubble keyword {}: valid keywords are "
-                             "collision, local_step, max_substeps, nearest_neighbour, "
-                             "boundary_nearest, boundary_momentum; {}",
-                             arg[iarg], usage));
+      kw.unknown();
     }
   }
   nevery = 1;

@@ -372,7 +372,7 @@ bubbly_lammps_error(inject_error_nozzle_outside "nozzle 1 at .0.2, 0.05, 0.01. i
                     "fix s all bubble/inject diameter 0.004 density 1 square 1 0 0.2 0.05 0.01 flow 1e-6")
 bubbly_lammps_error(inject_error_missing_flow "one of flow or superficial are needed"
                     "fix s all bubble/inject diameter 0.004 density 1 square 1 0 0.05 0.05 0.01")
-bubbly_lammps_error(dsmc_error_boundary_nearest_value "boundary_nearest maybe: expected yes or no"
+bubbly_lammps_error(dsmc_error_boundary_nearest_value "boundary_nearest maybe: use yes or no"
                     "pair_style dsmc/bubble 0.012\npair_coeff * * 1.0\nfix d all dsmc/bubble seed 1 boundary_nearest maybe")
 bubbly_lammps_error(dsmc_error_nearest_neighbour_values "nearest_neighbour 0 1e-3: the liquid response time and viscosity must be > 0"
                     "pair_style dsmc/bubble 0.012\npair_coeff * * 1.0\nfix d all dsmc/bubble seed 1 nearest_neighbour 0 1e-3")
