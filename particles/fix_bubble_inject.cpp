@@ -19,6 +19,7 @@
 #include "domain.h"
 #include "error.h"
 #include "keywords.h"
+#include "sparger/geometry.h"
 #include "modify.h"
 #include "neighbor.h"
 #include "update.h"
@@ -301,8 +302,7 @@ FixBubbleInject::FixBubbleInject(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_,
   }
   const double area = domain->prd[0] * domain->prd[1];
   if (superficial > 0) flow = superficial * area;
-  const double vb = M_PI / 6.0 * diameter_ * diameter_ * diameter_;
-  rate_ = flow / (vb * double(nozzles_.size()));
+  rate_ = bubbly::sparger::bubbles_per_nozzle(flow, diameter_, int(nozzles_.size()));
   // insertions (and removals) happen in batches every N steps, each a reneighbouring: by
   // default the longest interval in which a nozzle owes at most half a bubble. A nozzle may
   // place several bubbles in one batch
@@ -366,37 +366,16 @@ void FixBubbleInject::set_discs() {
         (file_directions_[k][0] != 0 || file_directions_[k][1] != 0 || file_directions_[k][2] != 0))
       n = file_directions_[k];
     directions_.push_back(n);
-    std::array<double, 6> e = {1, 0, 0, 0, 1, 0};
-    if (!(n[0] == 0 && n[1] == 0 && n[2] > 0)) {
-      // e1 = a x n / |a x n| with a the axis least aligned with n, e2 = n x e1
-      double a[3] = {0, 0, 0};
-      int least = 0;
-      for (int d = 1; d < 3; ++d)
-        if (std::fabs(n[std::size_t(d)]) < std::fabs(n[std::size_t(least)])) least = d;
-      a[least] = 1;
-      double e1[3] = {a[1] * n[2] - a[2] * n[1], a[2] * n[0] - a[0] * n[2],
-                      a[0] * n[1] - a[1] * n[0]};
-      const double len = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-      for (double &c : e1) c /= len;
-      e = {e1[0],
-           e1[1],
-           e1[2],
-           n[1] * e1[2] - n[2] * e1[1],
-           n[2] * e1[0] - n[0] * e1[2],
-           n[0] * e1[1] - n[1] * e1[0]};
-    }
-    discs_.push_back(e);
+    discs_.push_back(bubbly::sparger::disc_axes(n));
   }
 }
 
 void FixBubbleInject::place_square(int n, double pitch, double cx, double cy, double z) {
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-      nozzles_.push_back({cx + (i - 0.5 * (n - 1)) * pitch, cy + (j - 0.5 * (n - 1)) * pitch, z});
+  for (const auto &p : bubbly::sparger::square_nozzles(n, pitch, cx, cy, z)) nozzles_.push_back(p);
 }
 
 double FixBubbleInject::release_height(int m) const {
-  return tries_ > 1 ? column_ * double(m) / double(tries_ - 1) : 0.0;
+  return bubbly::sparger::release_height(m, tries_, column_);
 }
 
 std::array<double, 3> FixBubbleInject::insertion_point(int k, double count, int m) const {
@@ -409,16 +388,8 @@ std::array<double, 3> FixBubbleInject::insertion_point(int k, double count, int 
   const double s = release_height(m);
   for (int d = 0; d < 3; ++d) p[std::size_t(d)] += s * directions_[std::size_t(k)][std::size_t(d)];
   if (jitter_ > 0) {
-    r123::Philox4x32 rng;
-    const auto c = uint64_t(count);
-    const uint32_t word = m == 0 ? 1u : 0x100u + uint32_t(m);
-    const auto w = rng({{uint32_t(k), uint32_t(c), uint32_t(c >> 32), word}}, {{seed_, 0x5a17u}});
-    const double rho = jitter_ * std::sqrt((double(w.v[0]) + 0.5) / 4294967296.0);
-    const double phi = 2.0 * M_PI * (double(w.v[1]) + 0.5) / 4294967296.0;
-    const auto &e = discs_[std::size_t(k)];
-    const double a = rho * std::cos(phi), b = rho * std::sin(phi);
-    for (int d = 0; d < 3; ++d)
-      p[std::size_t(d)] += a * e[std::size_t(d)] + b * e[std::size_t(d + 3)];
+    const auto o = bubbly::sparger::disc_offset(seed_, k, count, m, jitter_, discs_[std::size_t(k)]);
+    for (int d = 0; d < 3; ++d) p[std::size_t(d)] += o[std::size_t(d)];
   }
   for (int d = 0; d < 3; ++d) {
     if (!domain->periodicity[d]) continue;

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 add_executable(bubbly_unit_tests
   unit/test_decomposition.cpp unit/test_overlap.cpp unit/test_fixed_sum.cpp
   unit/test_handshake.cpp unit/test_input.cpp unit/test_stencils.cpp unit/test_kinetics.cpp
-  unit/test_closures.cpp unit/test_filter.cpp unit/test_checkpoint.cpp)
+  unit/test_closures.cpp unit/test_filter.cpp unit/test_checkpoint.cpp unit/test_sparger.cpp)
 target_include_directories(bubbly_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/particles)
 target_link_libraries(bubbly_unit_tests PRIVATE bubbly_coupler bubbly_flow_input GTest::gtest_main bubbly_warnings)
 target_compile_definitions(bubbly_unit_tests PRIVATE BUBBLY_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
