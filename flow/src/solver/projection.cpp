@@ -41,7 +41,10 @@ ProjectionSolver::ProjectionSolver(MPI_Comm comm, const std::vector<IndexBox> &b
   pressure_ = std::make_unique<PressureSolver>(comm, halo_, s.boundaries, s.cells, s.spacing, boxes,
                                                s.pressure_tolerance, s.pressure_max_iterations,
                                                s.pressure_preconditioner, s.pressure_solver);
-  if (s.scheme == "simple") setup_simple();
+  if (s.scheme == "simple") {
+    setup_simple();
+    step_scheme_ = &ProjectionSolver::step_simple;
+  }
 }
 
 ProjectionSolver::~ProjectionSolver() = default;
@@ -346,7 +349,7 @@ void ProjectionSolver::set_cell_forces(const std::array<std::vector<double>, 3> 
 }
 
 StepReport ProjectionSolver::step() {
-  return s_.scheme == "simple" ? step_simple() : step_projection();
+  return (this->*step_scheme_)();
 }
 
 void ProjectionSolver::measure(StepReport &rep) {

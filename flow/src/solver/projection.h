@@ -133,6 +133,8 @@ class ProjectionSolver {
   // R(u, eps_level) of every unknown face: Barton convection, viscous stress and sources
   void momentum_rhs(Field &ru, Field &rv, Field &rw, const Field &eps_level);
   StepReport step_projection();
+  // the scheme, picked once from SolverSettings::scheme: SIMPLE or the projection
+  StepReport (ProjectionSolver::*step_scheme_)() = &ProjectionSolver::step_projection;
   // SIMPLE (simple.cpp): the unknown-face numbering, the momentum matrices, one time step
   void setup_simple();
   StepReport step_simple();
