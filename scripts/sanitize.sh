@@ -45,8 +45,10 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 #   coupling_selftest_brick_2_2    bubbly-flow + LAMMPS with the plugin, layout 2:2, LAMMPS bricks
 #   coupling_selftest_tiled_2_3    the same, 2:3, comm_style tiled
 #   coupling_checkpoint_bitwise    the coupled checkpoint pair (HDF5 + LAMMPS restart), continued bitwise
+#   coupling_selftest_periodic_xyz_5_3  the coupler's periodic images, 5:3, every axis periodic
 mpi_tests=(flow_restart flow_multigrid_3_ranks flow_manufactured_variable_porosity_3_ranks
-           coupling_selftest_brick_2_2 coupling_selftest_tiled_2_3 coupling_checkpoint_bitwise)
+           coupling_selftest_brick_2_2 coupling_selftest_tiled_2_3 coupling_checkpoint_bitwise
+           coupling_selftest_periodic_xyz_5_3)
 regex="^($(IFS='|'; echo "${mpi_tests[*]}"))\$"
 
 status=0
