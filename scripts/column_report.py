@@ -134,6 +134,7 @@ def report(out, start=None, name="column", seed_bubbles=None, seed_peak=None):
     ax.legend(loc="lower right")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "holdup.png"), dpi=120)
+    written = ["holdup.png"]
     if times and start is None:
         start = 0.5 * times[-1]
     late = [h for t, h in zip(times, holdup) if t >= start] if times else []
@@ -173,12 +174,13 @@ def report(out, start=None, name="column", seed_bubbles=None, seed_peak=None):
             plt.grid(alpha=0.3)
             plt.tight_layout()
             plt.savefig(os.path.join(out, "axial_velocity.png"), dpi=120)
+            written.append("axial_velocity.png")
             print("axial velocity at z = 0.56 H, y = 0.5 D: centre %.4f m/s, near the walls %.4f / %.4f m/s (%s)"
                   % (profile[nx // 2], profile[0], profile[-1], os.path.basename(path)))
             break
     else:
         print("no field file with time averages yet (output.average_from later than the run?)")
-    print("wrote %s" % ", ".join(os.path.join(out, n) for n in ("holdup.png", "axial_velocity.png")))
+    print("wrote %s" % ", ".join(os.path.join(out, n) for n in written))
 
 
 def start_argument(argv):
