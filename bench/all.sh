@@ -6,7 +6,7 @@
 # Usage: bench/all.sh [--list] [--only NAME ...]
 #   --list: print the benchmarks and their commands, run nothing
 #   --only NAME: run these only (names as --list prints them)
-# Takes about an hour on the 2-core machine, most of it in dsmc and flow.
+# Takes about two hours on the 2-core machine, most of it in dsmc, flow, balance and the cavities.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -17,7 +17,11 @@ benches=(
   "column-full|bench/column.sh full 200 2:2|ms per flow step of the 5 mm T1 (flow, DSMC, forces)"
   "column-small|bench/column.sh small 400 2:2 1:1|ms per flow step of the 10 mm T1"
   "flow|env REPEAT=3 bench/flow.sh 32 64|us per cell-step, projection and SIMPLE against icoFoam"
+  "flow-quick|env REPEAT=3 CONVECTION=quick bench/flow.sh 32 64|the same with QUICK convection"
   "accuracy|bench/cavity_accuracy.sh 64|the 2D cavity's centreline deviations beside icoFoam"
+  "accuracy-3d|bench/cavity3d_accuracy.sh 32|the lid-driven cube's centreline deviations (Barton, central, QUICK) beside icoFoam's"
+  "steady-3d|bench/steady_state.py --dim 3 --cells 32 --set solver.pressure_tolerance=1e-6|time to steady state of the cube, bubbly-flow beside icoFoam"
+  "steady-2d|bench/steady_state.py --dim 2 --cells 128 --every 400 --set solver.pressure_tolerance=1e-6 bubbly:projection:barton:0.4 bubbly:projection:quick:0.6 icofoam:0.4 icofoam:0.8|time to steady state of the 128^2 cavity, bubbly-flow beside icoFoam"
   "dsmc|env FDT=0.02 bench/dsmc.sh 46 1 2|DSMC against the soft spheres at phi = 0.1 and 0.3"
   "dsmc-seed-step|env DTB=5e-5 STEPS=1000 PHIS=0.1 bench/dsmc.sh 46 1 2|DSMC us per bubble-step at the seed's step"
   "exchange|bench/exchange.sh 100|the coupler's exchange on a 64^3 grid"

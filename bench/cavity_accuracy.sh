@@ -31,22 +31,6 @@ case="$work/foam"
 "$root/bench/icofoam_case.sh" "$case" "$n" "$dt" "$steps" 1 1
 (cd "$case" && blockMesh >log.blockMesh 2>&1 && icoFoam >log.icoFoam 2>&1)
 last=$(cd "$case" && ls -d [0-9]* | sort -g | tail -1)
-# the cell values (blockMesh numbers cells x fastest) into the layout centrelines.py reads
-"$py" - "$case/$last/U" "$n" "$last" "$work/foam-out/fields_000001.h5" <<'PY'
-import os, re, sys
-import h5py, numpy as np
-path, n, time, out = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
-text = open(path).read()
-body = text[text.index("internalField"):]
-count = int(re.search(r"nonuniform List<vector>\s*(\d+)", body).group(1))
-vals = re.findall(r"\(([-0-9.eE+]+) ([-0-9.eE+]+) ([-0-9.eE+]+)\)", body)[:count]
-U = np.array(vals, dtype=float).reshape(1, n, n, 3)
-os.makedirs(os.path.dirname(out), exist_ok=True)
-with h5py.File(out, "w") as f:
-    f["u"], f["v"] = U[..., 0], U[..., 1]
-    f.attrs["origin"] = [0.0, 0.0, 0.0]
-    f.attrs["spacing"] = [1.0 / n, 1.0 / n, 1.0 / n]
-    f.attrs["time"] = [time]
-PY
+"$py" "$root/bench/foam_fields.py" "$case/$last/U" "$n" 1 "$last" "$work/foam-out/fields_000001.h5"
 echo "icoFoam (PISO 2 correctors, GAMG, ${n}x${n}, dt $dt, to t = $last s):"
 "$py" "$root/cases/cavity/centrelines.py" "$work/foam-out" --compare "$ghia" --re 1000 | grep Ghia

@@ -7,13 +7,15 @@
 # icoFoam figure is the fastest of REPEAT runs (default 3): 20 steps of 32^3 last ~0.2 s, so a
 # single run mostly measures what else the machine is doing.
 # Installs Debian's openfoam package when icoFoam is missing (BUBBLY_NO_FOAM=1 skips it).
-# Usage: bench/flow.sh [grids...] (default 32 64)
+# Usage: bench/flow.sh [grids...] (default 32 64); CONVECTION=quick|central runs bubbly-flow with
+# that convection scheme instead of Barton's (icoFoam keeps Gauss linear)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/build.sh" >/dev/null 2>&1
 grids=("$@")
 [ "${#grids[@]}" -gt 0 ] || grids=(32 64)
 repeat="${REPEAT:-3}"
+convection="${CONVECTION:-barton}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
@@ -77,7 +79,7 @@ TOML
       ms="" its=""
       for k in $(seq "$runs"); do
         log=$(mpirun --oversubscribe -np "$ranks" "$root/build/flow/bubbly-flow" "$work/case.toml" \
-          --set "solver.scheme=\"$scheme\"" \
+          --set "solver.scheme=\"$scheme\"" --set "solver.convection=\"$convection\"" \
           --set "solver.simple_tolerance=${BUBBLY_SIMPLE_TOLERANCE:-1e-4}" 2>&1)
         # its: pressure CG iterations per step (projection); SIMPLE: outer iterations per step
         read -r ms its < <(python3 - "$log" "$ms" <<'PY'
@@ -102,6 +104,6 @@ PY
     done
   done
 done
-echo "(wall time per step, fastest of $repeat runs for projection and icoFoam; per-core figure ="
+echo "(bubbly-flow with $convection convection; wall time per step, fastest of $repeat runs for projection and icoFoam; per-core figure ="
 echo " us/cell/step x ranks; $(nproc) cores; its: pressure CG"
 echo " iterations per step for projection, SIMPLE outer iterations per step for simple)"

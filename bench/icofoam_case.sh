@@ -2,8 +2,9 @@
 # Writes an OpenFOAM icoFoam case of the 3D lid-driven cavity (unit cube, lid u = 1 at y = 1,
 # nu = 1e-3, so Re = 1000) with N^3 cells, STEPS steps of DT, GAMG for the pressure.
 # With NZ = 1 the cavity is 2D (N x N x 1 cells, one cell deep, front and back "empty") and the
-# last step is written in ASCII (bench/cavity_accuracy.sh reads it).
-# Usage: bench/icofoam_case.sh DIR N DT STEPS RANKS [NZ]
+# last step is written in ASCII (bench/cavity_accuracy.sh reads it); so it is with WRITE = ascii
+# (bench/cavity3d_accuracy.sh).
+# Usage: bench/icofoam_case.sh DIR N DT STEPS RANKS [NZ [WRITE]]
 set -euo pipefail
 dir="$1" n="$2" dt="$3" steps="$4" ranks="$5" nz="${6:-$2}"
 depth=1 walls="(0 4 7 3) (2 6 5 1) (1 5 4 0) (0 3 2 1) (4 5 6 7)" sides="" write="writeInterval 100000; writeFormat binary"
@@ -13,6 +14,7 @@ if [ "$nz" = 1 ]; then
   sides="frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }"
   write="writeInterval $steps; writeFormat ascii"
 fi
+[ "${7:-}" != ascii ] || write="writeInterval $steps; writeFormat ascii"
 mkdir -p "$dir/system" "$dir/constant" "$dir/0"
 header() { printf 'FoamFile { version 2.0; format ascii; class %s; object %s; }\n' "$1" "$2"; }
 {

@@ -112,6 +112,11 @@ endfunction()
 # Ghia et al. 1982 centrelines; the grid and time step are stated in the test's output
 bubbly_flow_check(flow_cavity_re100_ghia "regression" cavity --re 100 --cells 32 --tolerance 0.02)
 bubbly_flow_check(flow_cavity_re1000_ghia "regression" cavity --re 1000 --cells 64 --tolerance 0.03)
+# the lid-driven cube at Re = 1000 with QUICK convection against Albensoeder & Kuhlmann (2005):
+# largest centreline deviation 0.131 / 0.095 on 16^3 / 24^3 (order 0.79; 0.066 on 32^3, order
+# 1.0 from 16^3), bench/cavity3d_accuracy.sh puts Barton, central and icoFoam beside it
+bubbly_flow_check(flow_cube_re1000_albensoeder "regression" --set "solver.convection=\"quick\""
+                  cube --cells 16 24 --tolerance 0.1 --min-order 0.7)
 bubbly_flow_check(flow_taylor_green_order "regression" taylor-green --cells 16 32 64 --min-order 1.8)
 # the Vreman model's dissipation in a Taylor-Green vortex against its analytic integral (deviation
 # 3.2% / 0.89% / 0.27% on 16^2 / 32^2 / 64^2: second order)
@@ -119,6 +124,8 @@ bubbly_flow_check(flow_vreman_dissipation "regression" vreman --cells 32 --cs 0.
 # the multigrid preconditioner does the same arithmetic on any layout: the same CG iterations
 bubbly_flow_check(flow_rank_independence "mpi;regression" ranks --ranks 1 2 3 4 5 7 --tolerance 1e-6
                   --max-iteration-spread 1)
+bubbly_flow_check(flow_rank_independence_quick "mpi;regression" --set "solver.convection=\"quick\""
+                  ranks --ranks 1 3 --tolerance 1e-6 --max-iteration-spread 1)
 bubbly_flow_check(flow_rank_independence_amg "mpi;regression" --set "solver.pressure_preconditioner=\"amg\""
                   ranks --ranks 1 2 5 --tolerance 1e-6 --max-iteration-spread 3)
 # the pressure equation by GMRES instead of CG: the same validation and layout independence

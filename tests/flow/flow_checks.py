@@ -2,6 +2,7 @@
 """Validation runs of bubbly-flow (the liquid alone) used by the test suite.
 
   flow_checks.py --flow BIN --root REPO cavity --re 100 --cells 32 --tolerance 0.02
+  flow_checks.py --flow BIN --root REPO cube --cells 16 24 --tolerance 0.1 --min-order 0.8
   flow_checks.py --flow BIN --root REPO taylor-green --cells 16 32 64 --min-order 1.8
   flow_checks.py --flow BIN --root REPO vreman --cells 32 --cs 0.5 --tolerance 0.03
   flow_checks.py --flow BIN --root REPO ranks --ranks 1 2 3 4 5 7 --tolerance 1e-6
@@ -82,6 +83,36 @@ def cavity(args, work):
     print("grid %d x %d, dt %.4g (%.3g x the explicit viscous limit %.4g, largest CFL %.3g), Re %d"
           % (n, n, dt, dt / limit, limit, cfl, args.re))
     return p.returncode
+
+
+def cube(args, work):
+    """The lid-driven cube at Re = 1000 to steady state on each grid, against Albensoeder &
+    Kuhlmann (2005): the largest centreline deviation on the finest grid and its observed order
+    of convergence between the grids."""
+    sys.path.insert(0, os.path.join(args.root, "cases", "cavity"))
+    from cube_centrelines import compare
+    ref = os.path.join(args.root, "tests", "data", "albensoeder2005")
+    worst = []
+    for n in args.cells:
+        h = 1.0 / n
+        out = os.path.join(work, "cube%d" % n)
+        case = os.path.join(args.root, "cases", "cavity", "cube.toml")
+        log = run_flow(args, case, args.ranks[0], ["grid.cells=[%d,%d,%d]" % (n, n, n), "time.dt=%r" % (0.4 * h)], out)
+        steady = [l for l in log.splitlines() if l.startswith("steady")]
+        if not steady:
+            print("FAIL: %d^3 reached no steady state" % n)
+            return 1
+        d = compare(out, ref)
+        worst.append(max(d["u_max"], d["v_max"]))
+        print("%d^3 (dt %.4g, %s): u(y) max |dev| %.4f rms %.4f, v(x) max |dev| %.4f rms %.4f"
+              % (n, 0.4 * h, steady[0].split(": ", 1)[1], d["u_max"], d["u_rms"], d["v_max"], d["v_rms"]))
+    ok = worst[-1] <= args.tolerance
+    print("largest deviation on %d^3: %.4f (bound %.3g)" % (args.cells[-1], worst[-1], args.tolerance))
+    for a, b, e0, e1 in zip(args.cells, args.cells[1:], worst, worst[1:]):
+        order = math.log(e0 / e1) / math.log(b / a)
+        print("observed order %d^3 -> %d^3: %.2f (at least %.2f)" % (a, b, order, args.min_order))
+        ok = ok and order >= args.min_order
+    return 0 if ok else 1
 
 
 def write_tg_case(case, nu, T, dt):
@@ -632,6 +663,11 @@ def main():
     c.add_argument("--tolerance", type=float, default=0.02)
     c.add_argument("--ranks", type=int, nargs="+", default=[1])
     c.add_argument("--dt-factor", type=float, default=1.0, help="times the explicit scheme's dt")
+    cu = sub.add_parser("cube")
+    cu.add_argument("--cells", type=int, nargs="+", default=[16, 24])
+    cu.add_argument("--tolerance", type=float, default=0.1)
+    cu.add_argument("--min-order", type=float, default=0.8)
+    cu.add_argument("--ranks", type=int, nargs="+", default=[1])
     t = sub.add_parser("taylor-green")
     t.add_argument("--cells", type=int, nargs="+", default=[16, 32, 64])
     t.add_argument("--min-order", type=float, default=1.8)
@@ -671,7 +707,7 @@ def main():
     args.flow = os.path.abspath(args.flow)
     work = tempfile.mkdtemp(prefix="bubbly-flow-check-")
     try:
-        rc = {"cavity": cavity, "taylor-green": taylor_green, "vreman": vreman, "ranks": ranks, "restart": restart, "averages": averages, "porosity": porosity,
+        rc = {"cavity": cavity, "cube": cube, "taylor-green": taylor_green, "vreman": vreman, "ranks": ranks, "restart": restart, "averages": averages, "porosity": porosity,
               "channel": channel, "outlet-patch": outlet_patch, "disk-full": disk_full}[args.what](args, work)
     finally:
         shutil.rmtree(work, ignore_errors=True)

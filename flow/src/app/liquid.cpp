@@ -24,6 +24,9 @@ FlowSettings flow_settings(const Case &c, bool coupled) {
   fs.density = c.fluid.density;
   fs.viscosity = c.fluid.viscosity;
   fs.gravity = c.fluid.gravity;
+  fs.convection = c.solver.convection == "central" ? Convection::central
+                  : c.solver.convection == "quick" ? Convection::quick
+                                                   : Convection::barton;
   fs.vreman = c.solver.les == "vreman";
   fs.vreman_cs = c.solver.vreman_cs;
   fs.dt = c.dt;

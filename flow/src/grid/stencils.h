@@ -22,6 +22,26 @@ inline double barton(double velocity, double aa, double a, double b, double bb) 
   return std::min(C, std::max(sou, central));
 }
 
+// The convection schemes [solver] convection picks, as face-value functors of the same
+// arguments as barton(). Barton (the seed's, §3.3.1) is bounded: it keeps a gas-fraction jump
+// or a bubble's wake free of new extrema, at the cost of first order at every extremum of the
+// profile. Central, (C + D) / 2, is the finite-volume "linear" scheme: second order, unbounded.
+// QUICK (Leonard 1979), 3/4 C + 3/8 D - 1/8 U with the names above: third order on a uniform
+// grid, upwind-biased (a fourth-order dissipation), unbounded.
+struct Barton {
+  double operator()(double velocity, double aa, double a, double b, double bb) const {
+    return barton(velocity, aa, a, b, bb);
+  }
+};
+struct Central {
+  double operator()(double, double, double a, double b, double) const { return 0.5 * (a + b); }
+};
+struct Quick {
+  double operator()(double velocity, double aa, double a, double b, double bb) const {
+    return velocity >= 0 ? 0.75 * a + 0.375 * b - 0.125 * aa : 0.75 * b + 0.375 * a - 0.125 * bb;
+  }
+};
+
 }  // namespace bubbly::flow::stencil
 
 namespace bubbly::flow::stencil {

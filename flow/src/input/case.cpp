@@ -318,6 +318,12 @@ Case read_case(const std::string &path, const std::vector<std::string> &override
       in.real("solver", "max_cfl", c.solver.scheme == "simple" ? 100.0 : 1.0, Bounds::positive(),
               "stop the run when a step's CFL number exceeds this");
 
+  const std::vector<std::string> convections{"barton", "central", "quick"};
+  c.solver.convection =
+      in.choice("solver", "convection", "barton", convections,
+                "face value of the convected velocity: barton (the seed's, bounded), central "
+                "(second order) or quick (third order, upwind-biased)");
+
   const std::vector<std::string> les_models{"none", "vreman"};
   c.solver.les = in.choice("solver", "les", "none", les_models,
                            "sub-grid model: none, or vreman (seed eq. 7)");

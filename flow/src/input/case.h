@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "grid/boundary.h"
 #include "bubbly/coupler/grid.h"
 #include "bubbly/coupler/handshake.h"
+#include "grid/boundary.h"
 #include "input/input.h"
 
 namespace bubbly::flow {
@@ -42,6 +42,7 @@ struct Case {
     int pressure_max_iterations = 500;
     std::string pressure_preconditioner = "multigrid";  // multigrid | amg
     std::string pressure_solver = "cg";                 // cg | gmres
+    std::string convection = "barton";                  // barton | central | quick
     std::string les = "none";                           // none | vreman
     double vreman_cs = 0.1;
     // SIMPLE (seed §3.3.1): implicit momentum by Belos, outer iterations per step

@@ -1,6 +1,6 @@
 // The liquid's state and the operators both time schemes share (flow_solver.h): the
-// Barton/central momentum right-hand side, continuity, boundary fluxes, measurements, and
-// the step that wraps the scheme picked at construction.
+// momentum right-hand side (the convection of stencils.h, central stresses), continuity,
+// boundary fluxes, measurements, and the step that wraps the scheme picked at construction.
 #include "solver/flow_solver.h"
 
 #include <algorithm>
@@ -264,58 +264,71 @@ void FlowSolver::momentum_rhs(Field &ru, Field &rv, Field &rw, const Field &eps_
   const double *ep = eps_level.data();  // projection: the level of u^n, R^n = R(u^n, eps^n)
   const std::array<std::ptrdiff_t, 3> st{L.stride(0), L.stride(1), L.stride(2)};
   std::array<double, 3> inv_h{1 / h[0], 1 / h[1], 1 / h[2]};
-  for (int c = 0; c < 3; ++c) {
-    const double *qd = vel[std::size_t(c)]->data();
-    double *rd = out[std::size_t(c)]->data();
-    const double *fd = force_[std::size_t(c)].data();
-    const double gc = s_.gravity[std::size_t(c)];
-    const std::ptrdiff_t sc = st[std::size_t(c)];
-    // the unknown faces (and where an outlet is only a patch, its wall neighbours, unused)
-    const IndexBox faces = face_box(c);
-    coupler::for_each_row(faces, [&](int j, int k) {
-      const std::ptrdiff_t row = std::ptrdiff_t(L.index(faces.lo[0], j, k));
-      for (std::ptrdiff_t o = row; o < row + faces.extent(0); ++o) {
-        double conv = 0, diff = 0;
-        for (int d = 0; d < 3; ++d) {
-          if (s_.cells[std::size_t(d)] == 1) continue;  // a 2D case: nothing varies along d
-          const std::ptrdiff_t sd = st[std::size_t(d)];
-          const double *ad = vel[std::size_t(d)]->data();  // the transporting component
-          const double ihd = inv_h[std::size_t(d)];
-          // transport velocity, liquid fraction and stress at the two flux faces of this
-          // face's control volume: cell centres along c, cell edges across it
-          double hi_vel, lo_vel, hi_eps, lo_eps, hi_stress, lo_stress;
-          if (d == c) {
-            hi_vel = 0.5 * (ad[o] + ad[o + sd]);
-            lo_vel = 0.5 * (ad[o - sd] + ad[o]);
-            hi_eps = ep[o];
-            lo_eps = ep[o - sd];
-            hi_stress = hi_eps * mu[o] * (2.0 * (qd[o + sd] - qd[o]) * ihd - 2.0 / 3.0 * dv[o]);
-            lo_stress =
-                lo_eps * mu[o - sd] * (2.0 * (qd[o] - qd[o - sd]) * ihd - 2.0 / 3.0 * dv[o - sd]);
-          } else {
-            const double ihc = inv_h[std::size_t(c)];
-            hi_vel = 0.5 * (ad[o + sd] + ad[o + sd - sc]);
-            lo_vel = 0.5 * (ad[o] + ad[o - sc]);
-            hi_eps = 0.25 * (ep[o] + ep[o - sc] + ep[o + sd] + ep[o + sd - sc]);
-            lo_eps = 0.25 * (ep[o] + ep[o - sc] + ep[o - sd] + ep[o - sd - sc]);
-            const double hi_mu = 0.25 * (mu[o] + mu[o - sc] + mu[o + sd] + mu[o + sd - sc]);
-            const double lo_mu = 0.25 * (mu[o] + mu[o - sc] + mu[o - sd] + mu[o - sd - sc]);
-            hi_stress = hi_eps * hi_mu *
-                        ((qd[o + sd] - qd[o]) * ihd + (ad[o + sd] - ad[o + sd - sc]) * ihc);
-            lo_stress = lo_eps * lo_mu * ((qd[o] - qd[o - sd]) * ihd + (ad[o] - ad[o - sc]) * ihc);
+  // the loops below once per convection scheme, the face value inlined in each
+  auto faces_with = [&](auto face_value) {
+    for (int c = 0; c < 3; ++c) {
+      const double *qd = vel[std::size_t(c)]->data();
+      double *rd = out[std::size_t(c)]->data();
+      const double *fd = force_[std::size_t(c)].data();
+      const double gc = s_.gravity[std::size_t(c)];
+      const std::ptrdiff_t sc = st[std::size_t(c)];
+      // the unknown faces (and where an outlet is only a patch, its wall neighbours, unused)
+      const IndexBox faces = face_box(c);
+      coupler::for_each_row(faces, [&](int j, int k) {
+        const std::ptrdiff_t row = std::ptrdiff_t(L.index(faces.lo[0], j, k));
+        for (std::ptrdiff_t o = row; o < row + faces.extent(0); ++o) {
+          double conv = 0, diff = 0;
+          for (int d = 0; d < 3; ++d) {
+            if (s_.cells[std::size_t(d)] == 1) continue;  // a 2D case: nothing varies along d
+            const std::ptrdiff_t sd = st[std::size_t(d)];
+            const double *ad = vel[std::size_t(d)]->data();  // the transporting component
+            const double ihd = inv_h[std::size_t(d)];
+            // transport velocity, liquid fraction and stress at the two flux faces of this
+            // face's control volume: cell centres along c, cell edges across it
+            double hi_vel, lo_vel, hi_eps, lo_eps, hi_stress, lo_stress;
+            if (d == c) {
+              hi_vel = 0.5 * (ad[o] + ad[o + sd]);
+              lo_vel = 0.5 * (ad[o - sd] + ad[o]);
+              hi_eps = ep[o];
+              lo_eps = ep[o - sd];
+              hi_stress = hi_eps * mu[o] * (2.0 * (qd[o + sd] - qd[o]) * ihd - 2.0 / 3.0 * dv[o]);
+              lo_stress =
+                  lo_eps * mu[o - sd] * (2.0 * (qd[o] - qd[o - sd]) * ihd - 2.0 / 3.0 * dv[o - sd]);
+            } else {
+              const double ihc = inv_h[std::size_t(c)];
+              hi_vel = 0.5 * (ad[o + sd] + ad[o + sd - sc]);
+              lo_vel = 0.5 * (ad[o] + ad[o - sc]);
+              hi_eps = 0.25 * (ep[o] + ep[o - sc] + ep[o + sd] + ep[o + sd - sc]);
+              lo_eps = 0.25 * (ep[o] + ep[o - sc] + ep[o - sd] + ep[o - sd - sc]);
+              const double hi_mu = 0.25 * (mu[o] + mu[o - sc] + mu[o + sd] + mu[o + sd - sc]);
+              const double lo_mu = 0.25 * (mu[o] + mu[o - sc] + mu[o - sd] + mu[o - sd - sc]);
+              hi_stress = hi_eps * hi_mu *
+                          ((qd[o + sd] - qd[o]) * ihd + (ad[o + sd] - ad[o + sd - sc]) * ihc);
+              lo_stress =
+                  lo_eps * lo_mu * ((qd[o] - qd[o - sd]) * ihd + (ad[o] - ad[o - sc]) * ihc);
+            }
+            // the convected value at the faces between q[o], q[o+sd] (hi) and q[o-sd], q[o] (lo)
+            const double q_hi = face_value(hi_vel, qd[o - sd], qd[o], qd[o + sd], qd[o + 2 * sd]);
+            const double q_lo = face_value(lo_vel, qd[o - 2 * sd], qd[o - sd], qd[o], qd[o + sd]);
+            conv -= (hi_eps * hi_vel * q_hi - lo_eps * lo_vel * q_lo) * ihd;
+            diff += (hi_stress - lo_stress) * ihd;
           }
-          // the convected value at the faces between q[o], q[o+sd] (hi) and q[o-sd], q[o] (lo)
-          const double q_hi =
-              stencil::barton(hi_vel, qd[o - sd], qd[o], qd[o + sd], qd[o + 2 * sd]);
-          const double q_lo =
-              stencil::barton(lo_vel, qd[o - 2 * sd], qd[o - sd], qd[o], qd[o + sd]);
-          conv -= (hi_eps * hi_vel * q_hi - lo_eps * lo_vel * q_lo) * ihd;
-          diff += (hi_stress - lo_stress) * ihd;
+          const double eps_face = 0.5 * (ep[o] + ep[o - sc]);
+          rd[o] = conv + inv_rho * (diff + fd[o]) + eps_face * gc;
         }
-        const double eps_face = 0.5 * (ep[o] + ep[o - sc]);
-        rd[o] = conv + inv_rho * (diff + fd[o]) + eps_face * gc;
-      }
-    });
+      });
+    }
+  };
+  switch (s_.convection) {
+    case Convection::barton:
+      faces_with(stencil::Barton{});
+      break;
+    case Convection::central:
+      faces_with(stencil::Central{});
+      break;
+    case Convection::quick:
+      faces_with(stencil::Quick{});
+      break;
   }
 }
 

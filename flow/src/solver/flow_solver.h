@@ -1,8 +1,8 @@
 // The volume-averaged liquid (seed eqs. 3-5) on the staggered grid: its state (face velocities,
 // pressure, liquid fraction and its history, the bubbles' momentum source), the discrete
-// operators every scheme shares (Barton convection and the stress of eq. 5, continuity,
-// halos and boundary ghosts, the pressure Poisson solver) and the step that wraps a time
-// scheme (solver/scheme.h: the projection or SIMPLE, picked once at construction).
+// operators every scheme shares (convection, Barton's or another, and the stress of eq. 5,
+// continuity, halos and boundary ghosts, the pressure Poisson solver) and the step that wraps a
+// time scheme (solver/scheme.h: the projection or SIMPLE, picked once at construction).
 #pragma once
 
 #include <mpi.h>
@@ -24,6 +24,9 @@ class Scheme;
 
 namespace bubbly::flow {
 
+// the face value of the convected velocity (stencils.h, [solver] convection)
+enum class Convection { barton, central, quick };
+
 struct FlowSettings {
   std::array<int, 3> cells{};
   std::array<double, 3> spacing{};
@@ -31,6 +34,7 @@ struct FlowSettings {
   double density = 1.0;
   double viscosity = 1.0;  // dynamic, Pa s
   std::array<double, 3> gravity{0, 0, 0};
+  Convection convection = Convection::barton;
   bool vreman = false;  // Vreman sub-grid model (seed eq. 7)
   double vreman_cs = 0.1;
   double dt = 0;
@@ -135,7 +139,8 @@ class FlowSolver {
   const PhaseTimes &times() const { return times_; }
 
  private:
-  // R(u, eps_level) of every unknown face: Barton convection, viscous stress and sources
+  // R(u, eps_level) of every unknown face: convection ([solver] convection), viscous stress
+  // and sources
   void momentum_rhs(Field &ru, Field &rv, Field &rw, const Field &eps_level);
   // the time scheme (scheme.h), picked once from FlowSettings::scheme; it works on the state
   // and operators below

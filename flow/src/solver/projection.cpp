@@ -1,7 +1,7 @@
 // The explicit projection scheme for the volume-averaged liquid (seed eqs. 3-5):
-// Adams-Bashforth-2 momentum with Barton convection and central viscous stresses
-// (FlowSolver::momentum_rhs), then an incremental pressure correction whose Poisson solve makes
-// the liquid continuity hold to the solver tolerance in every cell.
+// Adams-Bashforth-2 momentum with the case's convection (Barton's by default; stencils.h) and
+// central viscous stresses (FlowSolver::momentum_rhs), then an incremental pressure correction
+// whose Poisson solve makes the liquid continuity hold to the solver tolerance in every cell.
 #include <algorithm>
 #include <cmath>
 

@@ -1,11 +1,12 @@
 // The SIMPLE scheme of seed §3.3.1 (Patankar 1980) for the volume-averaged liquid (eqs. 3-5):
 // backward Euler in time, momentum per component with an implicit 7-point matrix (upwind
-// convection + central diffusion) and Barton's scheme through deferred correction, then a
-// pressure correction with the coefficients d = eps_f / a_P of the momentum diagonals.
-// Written in delta form: A (u - u^k) = r(u^k), r the full residual of the discrete momentum
-// equation (Barton convection, the whole stress of eq. 5, Phi, gravity, pressure) at the outer
-// iterate u^k, A its upwind/central approximation; at convergence r = 0, so the converged
-// answer is the Barton/central backward-Euler solution while the matrix stays an M-matrix.
+// convection + central diffusion) and the case's convection scheme (Barton's by default)
+// through deferred correction, then a pressure correction with the coefficients d = eps_f / a_P
+// of the momentum diagonals. Written in delta form: A (u - u^k) = r(u^k), r the full residual of
+// the discrete momentum equation (that convection, the whole stress of eq. 5, Phi, gravity,
+// pressure) at the outer iterate u^k, A its upwind/central approximation; at convergence r = 0,
+// so the converged answer is that scheme's backward-Euler solution while the matrix stays an
+// M-matrix.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
