@@ -9,7 +9,8 @@
 # Usage: bench/dsmc.sh [n] [ranks...]        e.g. bench/dsmc.sh 46 1 2   (46^3 = 97 336)
 #   env: FDT (default 0.1), MEASURE (default 2), PHIS (default "0.1 0.3"), SKIN (the Verlet
 #   shell in diameters, default 1); DTB=5e-5 runs DSMC at that bubble step (the seed's Table 6)
-#   for STEPS steps (default 500) instead of f dt = FDT over MEASURE collision times
+#   for STEPS steps (default 500) instead of f dt = FDT over MEASURE collision times; PLUGIN=path
+#   runs another bubblyplugin.so (an earlier build, for a comparison in one sitting)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/build.sh" >/dev/null 2>&1
@@ -23,6 +24,7 @@ phis="${PHIS:-0.1 0.3}"
 skin="${SKIN:-1}"
 dtb="${DTB:-0}"
 lmp="$(cat "$root/build/lammps-executable")"
+plugin="${PLUGIN:-$root/build/bubblyplugin.so}"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -40,7 +42,7 @@ for phi in $phis; do
     steps=$(python3 -c "import math; print(max(10, int(math.ceil($measure / $fdt))))")
     [ "$dtb" = 0 ] || steps="${STEPS:-500}"
     out=$(mpirun --oversubscribe -np "$p" "$lmp" -in "$root/cases/kinetic-box/in.kinetic-box" -log none \
-      -var plugin "$root/build/bubblyplugin.so" -var N "$N" -var phi "$phi" -var fdt "$fdt" -var steps "$steps" \
+      -var plugin "$plugin" -var N "$N" -var phi "$phi" -var fdt "$fdt" -var steps "$steps" \
       -var skin "$skin" -var dtb "$dtb")
     read -r d_wall d_steps d_atoms < <(echo "$out" | awk '/^Loop time of/ {print $4, $9, $12}')
     d_dt=$(echo "$out" | awk '/^kinetic-box: phi/ {print $NF}')

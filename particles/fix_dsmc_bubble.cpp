@@ -288,7 +288,8 @@ void FixDSMCBubble::build_scopes() {
     if (i >= atom->nlocal) continue;
     // in id order: the draws then pick the same partner on any rank layout, and the fraction
     // is summed in the same order
-    pair_->scope_of(i, candidates_);
+    // (a Verlet list: scope_of marks the partners within Rs as it measures them)
+    pair_->scope_of(i, candidates_, list_radius > rs ? rs : -1.0);
     if (candidates_.empty()) continue;
     Scope sc{i, int(scope_partners_.size()), 0, 1, 0, 0, 0, 0, 0, 0};
     // V_s, less the parts beyond non-periodic box faces
@@ -297,12 +298,9 @@ void FixDSMCBubble::build_scopes() {
     double solid = 0, d2 = 4.0 * radius[i] * radius[i],
            d3 = 8.0 * radius[i] * radius[i] * radius[i];
     for (const uint64_t key : candidates_) {
-      const int j = int(uint32_t(key));
+      const int j = PairDSMCBubble::index_of(key);
       scope_partners_.push_back(j);
-      if (list_radius > rs) {
-        const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
-        if (!(dx * dx + dy * dy + dz * dz < rs * rs)) continue;
-      }
+      if (list_radius > rs && !(key & PairDSMCBubble::kInner)) continue;
       ++sc.inside;
       const double r = radius[j];
       solid += 4.0 / 3.0 * M_PI * r * r * r;
@@ -322,19 +320,24 @@ void FixDSMCBubble::build_scopes() {
     }
     const double phi = solid / vs, sauter = d3 / d2;
     const double g_mono = bubbly::dsmc::g0_ma_ahmadi(phi);
+    // the weight depends on the partner only through its radius: computed again only when the
+    // radius differs from the last partner's (once per scope when all bubbles are one size)
+    double last_radius = -1, last_weight = 0;
     for (int k = sc.begin; k < sc.end; ++k) {
       const int j = scope_partners_[std::size_t(k)];
-      const double dij = radius[i] + radius[j];
-      const double gij =
-          bubbly::dsmc::g0_santos(g_mono, phi, 2.0 * radius[i], 2.0 * radius[j], sauter);
-      scope_weights_.push_back(M_PI * dij * dij * gij / vs);
-      sc.weight_max = std::max(sc.weight_max, scope_weights_.back());
-      if (list_radius > rs) {
-        // the seed's model: the weight of the partners within Rs (count_substeps' first test)
-        const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
-        if (!(dx * dx + dy * dy + dz * dz < rs * rs)) continue;
+      if (radius[j] != last_radius) {
+        last_radius = radius[j];
+        const double dij = radius[i] + radius[j];
+        const double gij =
+            bubbly::dsmc::g0_santos(g_mono, phi, 2.0 * radius[i], 2.0 * radius[j], sauter);
+        last_weight = M_PI * dij * dij * gij / vs;
       }
-      sc.weight += scope_weights_.back();
+      scope_weights_.push_back(last_weight);
+      sc.weight_max = std::max(sc.weight_max, last_weight);
+      // the seed's model: the weight of the partners within Rs (count_substeps' first test)
+      if (list_radius > rs && !(candidates_[std::size_t(k - sc.begin)] & PairDSMCBubble::kInner))
+        continue;
+      sc.weight += last_weight;
     }
     scopes_.push_back(sc);
   }

@@ -33,15 +33,19 @@ class PairDSMCBubble : public Pair {
   double scope() const { return cut_global; }  // searching-scope radius R_s, m
   double restitution(int i, int j) const { return e_[i][j]; }
 
-  // Bins the local and ghost atoms of a group (counting sort on cells of at least R / 2) for
+  // Bins the local and ghost atoms of a group (counting sort on cells of at least R / 3) for
   // scope_of(); call after every reneighbouring, while the atom indices stay valid. R is the
   // radius of the lists scope_of() returns: Rs by default, Rs + skin for a Verlet list whose
   // partners stay complete within Rs until the next reneighbouring (fix dsmc/bubble's seed
   // model); at most Rs + skin, the ghost cut-off.
   void bin_atoms(int groupbit, double radius = -1);
   // The partners of local atom i within R (not i itself, nor its periodic images), as keys
-  // id << 32 | index sorted ascending, i.e. in id order, whatever the rank layout.
-  void scope_of(int i, std::vector<uint64_t> &keys) const;
+  // id << 32 | inner << 31 | index sorted ascending, i.e. in id order, whatever the rank
+  // layout; inner (kInner) marks a partner also within `inner_radius` (< 0: none is marked),
+  // from the same distance, so that the caller need not measure it again.
+  static constexpr uint64_t kInner = uint64_t(1) << 31;
+  static int index_of(uint64_t key) { return int(uint32_t(key) & uint32_t(kInner - 1)); }
+  void scope_of(int i, std::vector<uint64_t> &keys, double inner_radius = -1) const;
   // the local and ghost atoms binned, in bin order: visiting the scopes in this order keeps
   // the cells they read in cache
   int binned_count() const { return int(binned_.size()); }
@@ -57,6 +61,7 @@ class PairDSMCBubble : public Pair {
   double bin_lo_[3] = {0, 0, 0}, bin_size_[3] = {1, 1, 1};
   int nbins_[3] = {1, 1, 1}, reach_[3] = {1, 1, 1};
   std::vector<int> bin_start_;  // first binned atom of each cell, and the total at the end
+  mutable std::vector<uint64_t> sort_scratch_;  // scope_of's radix sort
   struct BinnedAtom {
     double x[3];
     uint64_t key;  // id << 32 | local or ghost index

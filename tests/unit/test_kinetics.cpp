@@ -1,9 +1,12 @@
 // DSMC closures against hand-computed values and conservation laws.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <vector>
 
 #include "dsmc/kinetics.h"
+#include "dsmc/sort_keys.h"
 
 using namespace bubbly::dsmc;
 
@@ -72,4 +75,25 @@ TEST(Santos, ReducesToTheMonodisperseValueAndScalesWithSize) {
   // d_i = 2 mm, d_j = 6 mm, Sauter mean 5 mm: factor 12 / (5 * 4) = 0.6
   const double base = 1 / 0.8;
   EXPECT_NEAR(g0_santos(g, phi, 2e-3, 6e-3, 5e-3), base + (g - base) * 0.6, 1e-14);
+}
+
+TEST(ScopeKeys, RadixSortIsStdSort) {
+  // unique ids in the high word (dense, sparse and beyond 2^24), any low word
+  std::mt19937_64 rng(11);
+  std::vector<uint64_t> scratch;
+  for (const uint64_t id_range : {uint64_t(200), uint64_t(100000), uint64_t(1) << 31})
+    for (const std::size_t n : {std::size_t(0), std::size_t(1), std::size_t(47), std::size_t(48),
+                                std::size_t(153), std::size_t(1000)}) {
+      std::vector<uint64_t> ids;
+      while (ids.size() < std::min<std::size_t>(n, id_range)) {
+        const uint64_t id = rng() % id_range;
+        if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
+      }
+      std::vector<uint64_t> keys;
+      for (const uint64_t id : ids) keys.push_back(id << 32 | (rng() & 0xffffffffu));
+      std::vector<uint64_t> expect = keys;
+      std::sort(expect.begin(), expect.end());
+      sort_by_id(keys, scratch);
+      EXPECT_EQ(keys, expect) << "n " << n << " ids below " << id_range;
+    }
 }
