@@ -16,6 +16,7 @@ benches=(
   "default|scripts/run-default|README: the default case's wall time (20 s of the 10 mm T1, 2:2)"
   "column-full|bench/column.sh full 200 2:2|ms per flow step of the 5 mm T1 (flow, DSMC, forces)"
   "column-small|bench/column.sh small 400 2:2 1:1|ms per flow step of the 10 mm T1"
+  "t1-5mm-20s|scripts/bubbly run cases/bubble-column-t1/case.toml --layout 2:2 --out out/bench-t1-5mm|the whole 5 mm T1, 20 s, wall time (about 15 min)"
   "flow|env REPEAT=3 bench/flow.sh 32 64|us per cell-step, projection and SIMPLE against icoFoam"
   "flow-quick|env REPEAT=3 CONVECTION=quick bench/flow.sh 32 64|the same with QUICK convection"
   "accuracy|bench/cavity_accuracy.sh 64|the 2D cavity's centreline deviations beside icoFoam"
