@@ -15,6 +15,25 @@ TEST(Barton, CentralOnSmoothProfilesUpwindAtExtrema) {
   EXPECT_DOUBLE_EQ(barton(1.0, 0.5, 1, 4, 5), 1.5);
 }
 
+TEST(Convection, QuickIsExactForQuadraticsCentralForLines) {
+  // point values of a parabola at x = -1.5, -0.5, 0.5, 1.5 (unit spacing): QUICK's 3/4 C +
+  // 3/8 D - 1/8 U is the parabola through U, C, D at the face x = 0, so exact, from either side
+  const auto q = [](double x) { return x * x; };
+  const Quick quick;
+  EXPECT_NEAR(quick(1.0, q(-1.5), q(-0.5), q(0.5), q(1.5)), 0.0, 1e-15);
+  EXPECT_NEAR(quick(-1.0, q(-1.5), q(-0.5), q(0.5), q(1.5)), 0.0, 1e-15);
+  // a parabola with a slope, upwind side from the left: q = 2 + 3x - x^2 at x = 0 is 2
+  const auto p = [](double x) { return 2 + 3 * x - x * x; };
+  EXPECT_NEAR(quick(1.0, p(-1.5), p(-0.5), p(0.5), p(1.5)), 2.0, 1e-14);
+  EXPECT_NEAR(quick(-1.0, p(-1.5), p(-0.5), p(0.5), p(1.5)), 2.0, 1e-14);
+  // central: exact for lines, the mean of the two cells for anything else
+  const Central central;
+  EXPECT_DOUBLE_EQ(central(1.0, 0, 1, 2, 3), 1.5);
+  EXPECT_DOUBLE_EQ(central(-1.0, 9, 1, 2, -9), 1.5);
+  // the functor of the seed's scheme is barton() itself
+  EXPECT_DOUBLE_EQ(Barton{}(1.0, 0.5, 1, 4, 5), barton(1.0, 0.5, 1, 4, 5));
+}
+
 TEST(Vreman, VanishesForPureShear) {
   const double alpha[3][3] = {{0, 2.0, 0}, {0, 0, 0}, {0, 0, 0}};  // du/dy only
   const double delta[3] = {0.01, 0.01, 0.01};
