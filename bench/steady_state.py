@@ -65,20 +65,20 @@ def run_bubbly(work, a, scheme, convection, cfl):
     n, h = a.cells, 1.0 / a.cells
     dt = cfl * h
     steps = int(round(a.end / dt))
-    z = "hi = [1.0, 1.0, 1.0]" if a.dim == 3 else "hi = [1.0, 1.0, %r]" % h
-    cells = "[%d, %d, %d]" % (n, n, n if a.dim == 3 else 1)
-    zb = "" if a.dim == 3 else 'z_lo = "periodic"\nz_hi = "periodic"\n'
     out = os.path.join(work, "out")
-    case = os.path.join(work, "case.toml")
-    with open(case, "w") as f:
-        f.write("[domain]\n%s\n[grid]\ncells = %s\n[time]\ndt = %r\nsteps = %d\n[fluid]\n"
-                "density = 1.0\nviscosity = %r\n[solver]\nscheme = \"%s\"\nconvection = \"%s\"\n"
-                "pressure_tolerance = 1.0e-8\nmax_cfl = 100\n[boundary]\ny_hi_velocity = [1.0, 0.0, 0.0]\n%s"
-                "[output]\ndirectory = \"%s\"\nevery = %d\nprogress_every = 100000000\n"
-                % (z, cells, dt, steps, NU, scheme, convection, zb, out, a.every))
+    # the cavity cases of cases/cavity at Re = 1000 on this grid, run to t = T (no steady stop)
+    if a.dim == 3:
+        case, grid = os.path.join(ROOT, "cases", "cavity", "cube.toml"), ["grid.cells=[%d,%d,%d]" % (n, n, n)]
+    else:
+        case = os.path.join(ROOT, "cases", "cavity", "case.toml")
+        grid = ["grid.cells=[%d,%d,1]" % (n, n), "domain.hi=[1.0,1.0,%r]" % h]
+    own = grid + ["fluid.viscosity=%r" % NU, "time.dt=%r" % dt, "time.steps=%d" % steps,
+                  "time.steady_tolerance=0", 'solver.scheme="%s"' % scheme, 'solver.convection="%s"' % convection,
+                  "solver.pressure_tolerance=1e-8", "solver.max_cfl=100", 'output.directory="%s"' % out,
+                  "output.every=%d" % a.every, "output.progress_every=100000000"]
     flow = os.environ.get("BUBBLY_FLOW", os.path.join(ROOT, "build", "flow", "bubbly-flow"))
     t0 = time.time()
-    sets = sum((["--set", kv] for kv in a.set), [])
+    sets = sum((["--set", kv] for kv in own + a.set), [])
     p = subprocess.run(["mpirun", "--oversubscribe", "-np", "1", flow, case] + sets, env=ENV,
                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     wall = time.time() - t0
