@@ -3,6 +3,7 @@
 # exchange, for several launch layouts (flow ranks : LAMMPS ranks, oversubscribed with yielding
 # waits when A + B exceeds the cores).
 # Usage: bench/column.sh [small|full] [flow steps] [layouts...]   e.g. bench/column.sh small 300 1:1 2:2 1:2
+# PLUGIN=path/to/bubblyplugin.so runs another build's plugin (an A/B comparison in one sitting).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/build.sh" >/dev/null 2>&1
@@ -25,6 +26,7 @@ printf "%-6s %8s | %8s %8s %8s %8s | %8s %8s %8s %8s | %7s\n" layout wall flow: 
 for layout in "${layouts[@]}"; do
   start=$(date +%s.%N)
   "$root/scripts/bubbly" run "$toml" --layout "$layout" --steps "$steps" --out "$work" --no-build --no-post \
+    ${PLUGIN:+--plugin "$PLUGIN"} \
     --quiet --set output.every=0 --set output.checkpoint_every=0 --set output.average_from=-1 \
     --set "output.progress_every=$steps" >/dev/null
   end=$(date +%s.%N)

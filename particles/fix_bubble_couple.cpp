@@ -663,6 +663,15 @@ double FixBubbleCouple::self_fraction_per_volume(const double x[3]) const {
   return bubbly::filter::self_fraction_per_volume(stencil_at(x), grid_);
 }
 
+std::uint64_t FixBubbleCouple::cell_key(const double x[3]) const {
+  std::uint64_t key = 0;
+  for (int d = 2; d >= 0; --d) {
+    const int c = std::clamp(grid_.wrap(d, grid_.cell_index(d, x[d])), 0, grid_.cells[d] - 1);
+    key = key * std::uint64_t(grid_.cells[d]) + std::uint64_t(c);
+  }
+  return key;
+}
+
 void FixBubbleCouple::add_liquid_force(const double x[3], const double f[3]) {
   // every bubble at every bubble step (the stencil computed once per position)
   bubbly::filter::scatter3(stencil_at(x), f, liquid_force_);

@@ -14,6 +14,7 @@ FixStyle(bubble/couple,FixBubbleCouple);
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -57,6 +58,9 @@ class FixBubbleCouple : public Fix {
   // to its own filtered gas fraction
   double self_fraction_per_volume(const double x[3]) const;
   double substep_weight() const { return 1.0 / substeps_; }
+  // the flow-grid cell holding x as one number, z-major like the grid's own order (an image
+  // beyond a periodic end counts as its cell): bubbles visited in this order walk the grid
+  std::uint64_t cell_key(const double x[3]) const;
 
  private:
   std::vector<class FixBubbleForces *> forces_;  // the bubble forces on this coupling

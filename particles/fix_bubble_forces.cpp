@@ -219,17 +219,22 @@ void FixBubbleForces::initial_integrate(int) {
   const double dt = update->dt;
   const bool to_liquid = couple_ && couple_->coupled();
   const double weight = to_liquid ? couple_->substep_weight() : 0.0;
-  // in id order, so that the liquid-force sums do not depend on the order LAMMPS keeps its
-  // atoms in (a restarted run continues bitwise)
+  // in the order of the flow-grid cell a bubble starts in, and of the ids within a cell: the
+  // gathers of the liquid's fields and the scatter of its force then walk the grid (in id
+  // order alone they jump across it), and the liquid-force sums do not depend on the order
+  // LAMMPS keeps its atoms in (a restarted run continues bitwise)
   timer_.start();
   order_.clear();
-  for (int i = 0; i < atom->nlocal; ++i)
-    if (mask[i] & groupbit) order_.emplace_back(atom->tag[i], i);
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    const std::uint64_t cell = to_liquid ? couple_->cell_key(x[i]) : 0;
+    order_.emplace_back(cell, atom->tag[i], i);
+  }
   std::sort(order_.begin(), order_.end());
   timer_.count(double(order_.size()));  // bubble-steps
   for (double &sum : rise_sums_) sum = 0;
   for (const auto &entry : order_) {
-    const int i = entry.second;
+    const int i = std::get<2>(entry);
     const double d = 2.0 * radius[i], m = rmass[i];
     const double x0[3] = {x[i][0], x[i][1], x[i][2]}, v0[3] = {v[i][0], v[i][1], v[i][2]};
     double x1[3], v1[3], fp[3], u_dot_g = 0;

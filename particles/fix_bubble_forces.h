@@ -15,6 +15,8 @@ FixStyle(bubble/forces,FixBubbleForces);
 #define LMP_FIX_BUBBLE_FORCES_H
 
 #include <array>
+#include <cstdint>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -66,7 +68,8 @@ class FixBubbleForces : public Fix {
   class FixBubbleCouple *couple_ = nullptr;
   int off_u_ = -1, off_grad_p_ = -1, off_DuDt_ = -1, off_curl_ = -1, off_eps_ = -1;
   mutable std::vector<double> values_;
-  std::vector<std::pair<tagint, int>> order_;  // (id, local index) of the group's bubbles
+  // (flow-grid cell, id, local index) of the group's bubbles, sorted: the order of a step
+  std::vector<std::tuple<std::uint64_t, tagint, int>> order_;
   bubbly::PhaseTimer timer_;
   double impulse_[3] = {0, 0, 0};  // interphase impulse on the bubbles so far, N s (this rank)
   // this rank's sums over the group at the start of the last step: bubbles, their velocity and

@@ -392,11 +392,14 @@ int FixDSMCBubble::count_substeps() {
     double s1[3] = {0, 0, 0}, s2 = 0, weight = sc.weight;
     if (reach > 0) weight = 0;  // the seed's model: the partners within Rs now
     for (int k = sc.begin; k < sc.end; ++k) {
-      const double w = scope_weights_[std::size_t(k)];
+      double w = scope_weights_[std::size_t(k)];
       const int j = scope_partners_[std::size_t(k)];
       if (reach > 0) {
+        // a partner beyond Rs adds nothing: its weight taken as zero rather than skipped, so
+        // that the loop has no branch to mispredict (the sums are those of the skipping loop
+        // up to the sign of a zero, which changes no n_i)
         const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
-        if (!((dx * dx + dy * dy + dz * dz) * reach * reach < 1.0)) continue;
+        w = (dx * dx + dy * dy + dz * dz) * reach * reach < 1.0 ? w : 0.0;
         weight += w;
       }
       const double *vj = v[j];

@@ -37,24 +37,55 @@ inline int stencil_outside(const Stencil &st, const coupler::IndexBox &box) {
   return -1;
 }
 
-// values[c] = sum of w * field_c over the stencil, c < nc, from fields stored cell-major over
-// `box` (the nc components of a cell together)
-inline void gather(const Stencil &st, const coupler::IndexBox &box, const double *by_cell, int nc,
-                   double *values) {
-  for (int c = 0; c < nc; ++c) values[c] = 0.0;
+namespace detail {
+// sum[c] += w * field_c over the stencil for c < n, n = NC when NC > 0 (known at compile time,
+// so that the sums can stay in registers), else nc
+template <int NC>
+void accumulate(const Stencil &st, const coupler::IndexBox &box, const double *by_cell, int nc,
+                double *sum) {
+  const std::size_t n = NC > 0 ? std::size_t(NC) : std::size_t(nc);
   for (int a = 0; a < st.count[2]; ++a)
     for (int b = 0; b < st.count[1]; ++b) {
       const double wzy = st.weight[2][a] * st.weight[1][b];
       const double *row =
-          by_cell +
-          std::size_t(box.offset(st.cell[0][0], st.cell[1][b], st.cell[2][a])) * std::size_t(nc);
+          by_cell + std::size_t(box.offset(st.cell[0][0], st.cell[1][b], st.cell[2][a])) * n;
       for (int q = 0; q < st.count[0]; ++q) {
         const double w = wzy * st.weight[0][q];
         // the cells of one row along x are consecutive: cell[0][q] = cell[0][0] + q
-        const double *cell = row + std::size_t(st.cell[0][q] - st.cell[0][0]) * std::size_t(nc);
-        for (int c = 0; c < nc; ++c) values[c] += w * cell[c];
+        const double *cell = row + std::size_t(st.cell[0][q] - st.cell[0][0]) * n;
+        for (std::size_t c = 0; c < n; ++c) sum[c] += w * cell[c];
       }
     }
+}
+
+// component counts up to this one get a compile-time gather (fix bubble/couple sends 13):
+// local sums instead of adding through `values` (which may alias the fields) at every cell,
+// the same additions in the same order, so the same bits
+constexpr int kUnrolledComponents = 16;
+
+template <int NC>
+bool gather_unrolled(const Stencil &st, const coupler::IndexBox &box, const double *by_cell, int nc,
+                     double *values) {
+  if constexpr (NC == 0) {
+    return false;
+  } else {
+    if (nc != NC) return gather_unrolled<NC - 1>(st, box, by_cell, nc, values);
+    double sum[NC];
+    for (int c = 0; c < NC; ++c) sum[c] = 0.0;
+    accumulate<NC>(st, box, by_cell, nc, sum);
+    for (int c = 0; c < NC; ++c) values[c] = sum[c];
+    return true;
+  }
+}
+}  // namespace detail
+
+// values[c] = sum of w * field_c over the stencil, c < nc, from fields stored cell-major over
+// `box` (the nc components of a cell together)
+inline void gather(const Stencil &st, const coupler::IndexBox &box, const double *by_cell, int nc,
+                   double *values) {
+  if (detail::gather_unrolled<detail::kUnrolledComponents>(st, box, by_cell, nc, values)) return;
+  for (int c = 0; c < nc; ++c) values[c] = 0.0;
+  detail::accumulate<0>(st, box, by_cell, nc, values);
 }
 
 // sums (component-major over its box, a CellStore<double>) += w f for components c < 3: the

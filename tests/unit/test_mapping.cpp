@@ -66,6 +66,36 @@ TEST(Mapping, GatherOfAConstantIsTheConstant) {
   }
 }
 
+TEST(Mapping, GatherUnrolledAndGenericGiveTheSameBits) {
+  // the compile-time gathers (up to 16 components) add the same terms in the same order as the
+  // run-time loop (more components): every component of a 20-component gather equals, bit for
+  // bit, the gathers of its first 1, 3, 13 and 16 components
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (bool periodic : {false, true}) {
+    const Grid s(periodic);
+    const int wide = 20;
+    std::vector<double> by_cell(std::size_t(s.box.cells()) * wide);
+    for (double &value : by_cell) value = u(rng);
+    for (const auto &x : positions(s)) {
+      Stencil st;
+      filter::make_stencil(x.data(), s.grid, s.n, st);
+      double all[wide];
+      filter::gather(st, s.box, by_cell.data(), wide, all);
+      for (const int nc : {1, 3, 13, 16}) {
+        // the same cells with only the first nc components, cell-major
+        std::vector<double> narrow(std::size_t(s.box.cells()) * std::size_t(nc));
+        for (std::size_t cell = 0; cell < std::size_t(s.box.cells()); ++cell)
+          for (int c = 0; c < nc; ++c)
+            narrow[cell * std::size_t(nc) + std::size_t(c)] = by_cell[cell * wide + std::size_t(c)];
+        double some[16];
+        filter::gather(st, s.box, narrow.data(), nc, some);
+        for (int c = 0; c < nc; ++c) EXPECT_EQ(some[c], all[c]) << "nc " << nc << " c " << c;
+      }
+    }
+  }
+}
+
 TEST(Mapping, ScatterConservesAndIsTheAdjointOfGather) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
