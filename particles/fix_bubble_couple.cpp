@@ -247,6 +247,10 @@ void FixBubbleCouple::start() {
   // the bubbles' series goes where the flow writes its fields, at the same steps and times
   dt_flow_ = flow.dt_flow;
   flow_time_ = flow.start_time;
+  // LAMMPS's clock (thermo's time) is the flow's, also in a run resumed from a checkpoint, whose
+  // restart file does not bring the time along
+  update->atime = flow.start_time;
+  update->atimestep = update->ntimestep;
   output_every_ = flow.output_every;
   flow_steps_ = flow.steps;
   if (bubbles_out_ && !selftest_ && !flow.output_directory.empty() && comm->me == 0) {

@@ -65,6 +65,59 @@ def thermo(path):
     return rows
 
 
+def resumed_logs(out, name):
+    """the log `name` of the run in out and, oldest first before it, those of the runs it resumed
+    (scripts/bubbly run --resume keeps them as NAME.before-resume, NAME.before-resume-2, ...)"""
+    older, n = [], 1
+    while True:
+        path = os.path.join(out, name + (".before-resume" if n == 1 else ".before-resume-%d" % n))
+        if not os.path.exists(path):
+            break
+        older.append(path)
+        n += 1
+    current = os.path.join(out, name)
+    return older + ([current] if os.path.exists(current) else [])
+
+
+def spliced(pieces):
+    """one series from the (restart time, rows) of logs written one after another, each run
+    resumed from a checkpoint of the one before: a resumed log replaces the rows after its
+    restart time (restart None: its first row's time). At the restart time itself the earlier
+    log's row stays, the checkpoint's state complete (a resumed LAMMPS's first thermo row is
+    its set-up, before the fixes have stepped). Rows are tuples, the time first."""
+    rows = []
+    for restart, piece in pieces:
+        if not piece:
+            continue
+        restart = piece[0][0] if restart is None else restart
+        rows = [r for r in rows if r[0] <= restart + 1e-9]
+        have = bool(rows) and abs(rows[-1][0] - restart) <= 1e-9
+        rows += [r for r in piece if r[0] > restart + 1e-9 or not have]
+    return rows
+
+
+def progress_series(out):
+    """(t, gas volume on the grid in m^3) from the flow's progress lines of the run in out and of
+    the runs it resumed"""
+    pieces = []
+    for path in resumed_logs(out, "run.log"):
+        start, rows = None, []
+        for line in open(path):
+            m = re.match(r"restarted from .* at step \d+, t = (\S+) s", line)
+            if m:
+                start = float(m.group(1))
+            m = re.match(r"step \d+/\d+\s+t = (\S+) s .* gas (\S+) m\^3", line)
+            if m:
+                rows.append((float(m.group(1)), float(m.group(2))))
+        pieces.append((start, rows))
+    return spliced(pieces)
+
+
+def column_thermo(out):
+    """lammps_thermo of the run in out and of the runs it resumed, spliced"""
+    return spliced((None, lammps_thermo(path)) for path in resumed_logs(out, "log.lammps"))
+
+
 def lammps_thermo(path):
     """(time, atoms, inserted, rise, liquid, slip) rows of in.column's thermo output (nan for a
     column the log does not have)."""
@@ -77,10 +130,9 @@ def lammps_thermo(path):
 def budget(out, start, seed_bubbles=None, diameter=None):
     """Residence-time budget over t >= start: bubbles delivered per second (the slope of the
     inserted count), their mean number in the column and the mean time each spends there."""
-    path = os.path.join(out, "log.lammps")
-    if not os.path.exists(path):
+    if not os.path.exists(os.path.join(out, "log.lammps")):
         return
-    rows = [r for r in lammps_thermo(path) if r[0] >= start]
+    rows = [r for r in column_thermo(out) if r[0] >= start]
     if len(rows) < 2:
         return
     t0, in0 = rows[0][0], rows[0][2]
@@ -106,12 +158,9 @@ def report(out, start=None, name="column", seed_bubbles=None, seed_peak=None):
     col = Column(out)
     L, D, H = col.L, col.D, col.H
     # hold-up: gas volume on the grid over the column volume, from the progress lines
-    times, holdup = [], []
-    for line in open(os.path.join(out, "run.log")):
-        m = re.match(r"step \d+/\d+\s+t = (\S+) s .* gas (\S+) m\^3", line)
-        if m:
-            times.append(float(m.group(1)))
-            holdup.append(float(m.group(2)) / (L * D * H))
+    series = progress_series(out)
+    times = [t for t, _ in series]
+    holdup = [gas / (L * D * H) for _, gas in series]
     with open(os.path.join(out, "holdup.csv"), "w") as f:
         f.write("time_s,gas_holdup\n")
         for t, h in zip(times, holdup):

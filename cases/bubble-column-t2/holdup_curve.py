@@ -20,14 +20,13 @@ Writes DIR/holdup_curve.csv and DIR/holdup_curve.png and prints the table.
 import argparse
 import math
 import os
-import re
 import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from column_report import lammps_thermo  # noqa: E402
+from column_report import column_thermo, progress_series  # noqa: E402
 from drift_flux import holdup as drift_flux_holdup  # noqa: E402
 
 BUBBLE_DIAMETER = 0.004  # Table 7, as the case's in.column states it (scripts/bubbly new-column)
@@ -42,13 +41,9 @@ def column_volume(case_path):
 
 
 def holdup_series(out, volume):
-    """(t, gas volume on the grid / column volume) from the flow's progress lines"""
-    series = []
-    for line in open(os.path.join(out, "run.log")):
-        m = re.match(r"step \d+/\d+\s+t = (\S+) s .* gas (\S+) m\^3", line)
-        if m:
-            series.append((float(m.group(1)), float(m.group(2)) / volume))
-    return series
+    """(t, gas volume on the grid / column volume) from the flow's progress lines (those of the
+    runs it resumed too)"""
+    return [(t, gas / volume) for t, gas in progress_series(out)]
 
 
 def point(out, vs, volume, area, start):
@@ -59,7 +54,7 @@ def point(out, vs, volume, area, start):
         return None
     mean = sum(series) / len(series)
     spread = math.sqrt(sum((h - mean) ** 2 for h in series) / len(series))
-    rows = lammps_thermo(os.path.join(out, "log.lammps"))
+    rows = column_thermo(out)
     t_end, inserted = rows[-1][0], rows[-1][2]
     requested = vs * area * t_end / (math.pi / 6 * BUBBLE_DIAMETER ** 3)
     return mean, spread, len(series), inserted / requested

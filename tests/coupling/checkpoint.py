@@ -7,7 +7,9 @@ they need no state) and N more steps from it, in fresh processes.
   checkpoint.py --flow FLOW --lmp LMP --plugin SO --case-dir cases/bubble-column-t1 [--steps N]
 
 Both must end bitwise identical: every bubble's id, position and velocity (%.17g), and the
-liquid's u, v, w, p and eps_l in every cell. The uninterrupted run writes the checkpoint too:
+liquid's u, v, w, p and eps_l in every cell. The logs of the split run (the first half's kept by
+the launcher as LOG.before-resume) read as one: the hold-up series and the LAMMPS thermo rows
+that scripts/column_report.py splices from them are the uninterrupted run's. The uninterrupted run writes the checkpoint too:
 LAMMPS re-neighbours on the steps it writes a restart file, and the DSMC scopes follow the
 neighbour list, so a run that writes checkpoints is the one a restart continues.
 """
@@ -18,7 +20,10 @@ import subprocess
 import sys
 import tempfile
 
-from t1_runs import ENV, column_command, compare_final, final_state, program_arguments, run
+from t1_runs import ENV, LAUNCHER, column_command, compare_final, final_state, program_arguments, run
+
+sys.path.insert(0, os.path.dirname(LAUNCHER))
+from column_report import column_thermo, progress_series  # noqa: E402
 
 
 def coupled(args, work, steps, sets, resume=False):
@@ -69,8 +74,18 @@ def main():
         if "restarted from" not in out:
             sys.exit("bubbly-flow did not restart")
         bubbles, fields = final_state(split, 2 * n)
+        # the thermo's time of the resumed run is the flow's clock (a sum of dt_flow), the
+        # straight run's LAMMPS's steps x dt_bub: equal to round-off, every other column exact
+        series, ref_series = progress_series(split), progress_series(straight)
+        thermo, ref_thermo = column_thermo(split), column_thermo(straight)
+        logs = (len(series) >= 2 and series == ref_series and len(thermo) == len(ref_thermo) and
+                all(abs(a[0] - b[0]) < 1e-9 and a[1:] == b[1:] for a, b in zip(thermo, ref_thermo)))
+        print("the split run's logs, spliced: %d progress lines and %d thermo rows, %s" % (
+            len(series), len(thermo), "the uninterrupted run's" if logs else "NOT the uninterrupted run's (FAIL)"))
+        if not logs:
+            print(series, ref_series, thermo, ref_thermo, sep="\n")
     ok = compare_final(bubbles, fields, ref_bubbles, ref_fields,
-                       "after %d flow steps, restarted at step %d" % (2 * n, n)) and caught
+                       "after %d flow steps, restarted at step %d" % (2 * n, n)) and caught and logs
     print("PASS" if ok else "FAIL")
     return 0 if ok else 1
 
