@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Cost of the coupled T1 column per flow step, split into flow / DSMC / forces+filter /
-# exchange, for several launch layouts (flow ranks : LAMMPS ranks, oversubscribed with yielding
-# waits when A + B exceeds the cores).
+# exchange, for several launch layouts (flow ranks : LAMMPS ranks; when A + B exceeds the cores
+# the programs take turns, the waiting one sleeping in the coupler).
 # Usage: bench/column.sh [small|full] [flow steps] [layouts...]   e.g. bench/column.sh small 300 1:1 2:2 1:2
 # PLUGIN=path/to/bubblyplugin.so runs another build's plugin (an A/B comparison in one sitting).
 set -euo pipefail
