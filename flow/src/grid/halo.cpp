@@ -81,6 +81,12 @@ void HaloExchange::exchange(const std::vector<Field *> &fields) {
     for (const auto &r : rs) n += std::size_t(r.cells.cells());
     return n;
   };
+  // the regions move row by row along x, where a field's cells are consecutive (Padded)
+  auto row = [](Field &f, const Region &r, int j, int k, bool shifted) {
+    const int s0 = shifted ? r.shift[0] : 0, s1 = shifted ? r.shift[1] : 0,
+              s2 = shifted ? r.shift[2] : 0;
+    return &f(r.cells.lo[0] + s0, j + s1, k + s2);
+  };
   std::vector<MPI_Request> req;
   req.reserve(2 * links_.size());
   for (auto &l : links_) {
@@ -91,24 +97,29 @@ void HaloExchange::exchange(const std::vector<Field *> &fields) {
   for (auto &l : links_) {
     l.send_buf.resize(count(l.send) * fields.size());
     double *out = l.send_buf.data();
-    for (const Field *f : fields)
+    for (Field *f : fields)
       for (const auto &r : l.send)
-        coupler::for_each_cell(r.cells, [&](int i, int j, int k) { *out++ = (*f)(i, j, k); });
+        coupler::for_each_row(r.cells, [&](int j, int k) {
+          const double *from = row(*f, r, j, k, false);
+          out = std::copy(from, from + r.cells.extent(0), out);
+        });
     req.emplace_back();
     MPI_Isend(l.send_buf.data(), int(l.send_buf.size()), MPI_DOUBLE, l.rank, 7, comm_, &req.back());
   }
   for (Field *f : fields)
     for (const auto &r : self_)
-      coupler::for_each_cell(r.cells, [&](int i, int j, int k) {
-        (*f)(i + r.shift[0], j + r.shift[1], k + r.shift[2]) = (*f)(i, j, k);
+      coupler::for_each_row(r.cells, [&](int j, int k) {
+        const double *from = row(*f, r, j, k, false);
+        std::copy(from, from + r.cells.extent(0), row(*f, r, j, k, true));
       });
   MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
   for (auto &l : links_) {
     const double *in = l.recv_buf.data();
     for (Field *f : fields)
       for (const auto &r : l.recv)
-        coupler::for_each_cell(r.cells, [&](int i, int j, int k) {
-          (*f)(i + r.shift[0], j + r.shift[1], k + r.shift[2]) = *in++;
+        coupler::for_each_row(r.cells, [&](int j, int k) {
+          std::copy(in, in + r.cells.extent(0), row(*f, r, j, k, true));
+          in += r.cells.extent(0);
         });
   }
 }
