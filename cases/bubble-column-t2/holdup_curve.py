@@ -46,10 +46,16 @@ def holdup_series(out, volume):
     return [(t, gas / volume) for t, gas in progress_series(out)]
 
 
-def point(out, vs, volume, area, start):
-    """the mean and standard deviation of the hold-up over t >= start, and the gas the sparger
-    delivered over the run against the request v_s A t / V_b"""
-    series = [h for t, h in holdup_series(out, volume) if t >= start - 1e-9]
+def point(out, vs, volume, area, start, end):
+    """the mean and standard deviation of the hold-up over start <= t <= end, and the gas the
+    sparger delivered over the run against the request v_s A t / V_b; None, saying so, for a
+    run that has not reached `end` yet (one interrupted and not resumed to its end)"""
+    whole = holdup_series(out, volume)
+    if whole and whole[-1][0] < end - 1e-6:
+        print("v_s = %g m/s: %s reaches t = %g s of %g s: no point yet (resume it: "
+              "scripts/bubbly run ... --resume)" % (vs, out, whole[-1][0], end))
+        return None
+    series = [h for t, h in whole if start - 1e-9 <= t <= end + 1e-9]
     if len(series) < 2:
         return None
     mean = sum(series) / len(series)
@@ -91,7 +97,8 @@ def main():
             print("+ " + " ".join(cmd), flush=True)
             if subprocess.call(cmd) != 0:
                 sys.exit("holdup_curve.py: the run at v_s = %g m/s failed (%s)" % (vs, run_dir))
-        p = point(run_dir, vs, volume, area, a.start) if os.path.exists(os.path.join(run_dir, "run.log")) else None
+        p = (point(run_dir, vs, volume, area, a.start, a.time)
+             if os.path.exists(os.path.join(run_dir, "run.log")) else None)
         rows.append((vs, p, drift_flux_holdup(vs, BUBBLE_DIAMETER)))
     if a.merge:
         have = {round(vs, 4) for vs, p, _ in rows if p}
