@@ -380,7 +380,7 @@ void FixBubbleCouple::rebuild() {
   }
   fields_.resize(box, cpl::total_components(fields_out_));
   deposits_.resize(box, cpl::total_components(fields_in_));
-  liquid_force_.resize(box, 3);
+  liquid_force_.resize(box);
   double mine[6] = {domain->sublo[0], domain->sublo[1], domain->sublo[2],
                     domain->subhi[0], domain->subhi[1], domain->subhi[2]};
   std::vector<double> all(std::size_t(6 * comm->nprocs));
@@ -453,7 +453,7 @@ void FixBubbleCouple::remap() {
   // deposits it there at the end of the flow step, seed eq. 13's time average)
   remap_timer_.start();
   remap_timer_.count(1);
-  cpl::CellArray old = std::move(liquid_force_);
+  bubbly::filter::CellVectors old = std::move(liquid_force_);
   try {
     coupler_->notify_rebuild(block_);
   } catch (const cpl::Error &e) {
@@ -465,7 +465,7 @@ void FixBubbleCouple::remap() {
   remap_timer_.stop();
 }
 
-void FixBubbleCouple::carry_liquid_force(const bubbly::coupler::CellArray &old) {
+void FixBubbleCouple::carry_liquid_force(const bubbly::filter::CellVectors &old) {
   // a cell stays here if this rank's new box holds it (most do: a re-balance moves the
   // boundaries a little), else it goes to the first rank whose new box does (the boxes tile
   // the grid, so one always does)
@@ -483,12 +483,12 @@ void FixBubbleCouple::carry_liquid_force(const bubbly::coupler::CellArray &old) 
     }
   // (i, j, k, f_x, f_y, f_z) of every cell with a force, by destination rank
   std::vector<std::vector<double>> out(nranks);
-  if (old.components == 3)
+  if (!old.data.empty())
     cpl::for_each_cell(old.box, [&](int i, int j, int k) {
-      const double f[3] = {old.at(0, i, j, k), old.at(1, i, j, k), old.at(2, i, j, k)};
+      const double *f = old.at(i, j, k);
       if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0) return;
       if (mine.contains(i, j, k)) {
-        for (int c = 0; c < 3; ++c) liquid_force_.at(c, i, j, k) += f[c];
+        for (int c = 0; c < 3; ++c) liquid_force_.at(i, j, k)[c] += f[c];
         return;
       }
       int r = 0;
@@ -519,7 +519,7 @@ void FixBubbleCouple::carry_liquid_force(const bubbly::coupler::CellArray &old) 
                 recv_counts.data(), recv_offsets.data(), MPI_DOUBLE, world);
   for (std::size_t q = 0; q + 5 < recv.size(); q += 6) {
     const int i = int(recv[q]), j = int(recv[q + 1]), k = int(recv[q + 2]);
-    for (int c = 0; c < 3; ++c) liquid_force_.at(c, i, j, k) += recv[q + 3 + std::size_t(c)];
+    for (int c = 0; c < 3; ++c) liquid_force_.at(i, j, k)[c] += recv[q + 3 + std::size_t(c)];
   }
 }
 
@@ -704,7 +704,7 @@ void FixBubbleCouple::deposit_bubbles() {
   for (int c = 0; c < 3; ++c) liquid_force_total_[c] = 0;
   cpl::for_each_cell(liquid_force_.box, [&](int i, int j, int k) {
     for (int c = 0; c < 3; ++c) {
-      const double f = liquid_force_.at(c, i, j, k);
+      const double f = liquid_force_.at(i, j, k)[c];
       if (f == 0.0) continue;
       if (!std::isfinite(f) || std::fabs(f) >= 1e9)
         error->one(FLERR, fmt::format("fix bubble/couple: the force on the liquid in cell ({}, {}, "

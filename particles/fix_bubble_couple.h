@@ -87,7 +87,7 @@ class FixBubbleCouple : public Fix {
   bool layout_changed();
   void rebuild();
   void remap();  // after LAMMPS moved its sub-domains: the coupling's map and this step's force
-  void carry_liquid_force(const bubbly::coupler::CellArray &old);
+  void carry_liquid_force(const bubbly::filter::CellVectors &old);
   bubbly::coupler::IndexBox my_cell_box() const;
   void receive_fields();
   void deposit_selftest();
@@ -123,7 +123,7 @@ class FixBubbleCouple : public Fix {
   bubbly::PhaseTimer deposit_timer_, exchange_timer_, remap_timer_, run_timer_;
   double filter_width_ = 0;  // half-width n of the kernel, m (0: 1.5 x the largest spacing)
   int volume_component_ = -1, force_component_ = -1;  // in fields_in
-  bubbly::coupler::CellArray liquid_force_;           // this flow step's phi, N (3 components)
+  bubbly::filter::CellVectors liquid_force_;         // this flow step's phi, N (3 components)
   double bubble_volume_ = 0, deposited_volume_ = 0;   // last block, this rank
   double liquid_force_total_[3] = {0, 0, 0};          // last block's phi summed, this rank
   double liquid_impulse_[3] = {0, 0, 0};  // sum over blocks of phi dt_flow, N s, this rank

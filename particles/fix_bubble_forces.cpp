@@ -168,7 +168,16 @@ void FixBubbleForces::acceleration(const double x[3], const double v[3], double 
   const double slip[3] = {v[0] - l.u[0], v[1] - l.u[1], v[2] - l.u[2]};
   const double speed = std::sqrt(cl::detail::dot(slip, slip));
   const double Re = cl::reynolds(rho_l_, mu_l_, speed, d);
-  const double Eo = cl::eotvos(rho_l_, rho_g, g, d, sigma_);
+  // Eo and what follows from it alone (three pow, an exp) depend on the bubble's size and mass:
+  // computed again only when they change (a column's bubbles share one size)
+  if (d != shape_.d || m != shape_.m) {
+    shape_.d = d;
+    shape_.m = m;
+    shape_.Eo = cl::eotvos(rho_l_, rho_g, g, d, sigma_);
+    shape_.Eo_d = cl::eotvos_horizontal(shape_.Eo);
+    shape_.Cw = cl::wall_coefficient_tomiyama(shape_.Eo, wall_form_);
+  }
+  const double Eo = shape_.Eo;
   double F[3], part[3];
   cl::gravity_force(rho_g, V, gravity_, F);
   cl::pressure_gradient_force(V, l.grad_p, pressure_force);
@@ -187,13 +196,13 @@ void FixBubbleForces::acceleration(const double x[3], const double v[3], double 
     for (int k = 0; k < 3; ++k) F[k] += part[k];
   }
   if (lift_) {
-    cl::lift_force(cl::lift_coefficient_tomiyama(Re, cl::eotvos_horizontal(Eo)), rho_l_, V, v, l.u,
+    cl::lift_force(cl::lift_coefficient_tomiyama(Re, shape_.Eo_d), rho_l_, V, v, l.u,
                    l.curl, part);
     for (int k = 0; k < 3; ++k) F[k] += part[k];
   }
   if (wall_ && speed > 0) {
     // Tomiyama's wall force across every pair of walls normal to gravity (the side walls)
-    const double Cw = cl::wall_coefficient_tomiyama(Eo, wall_form_);
+    const double Cw = shape_.Cw;
     for (int ax = 0; ax < 3; ++ax) {
       if (domain->periodicity[ax] || gravity_[ax] != 0.0) continue;
       const double D = domain->prd[ax];
@@ -324,6 +333,7 @@ void FixBubbleForces::adopt_liquid(double rho_l, double mu_l, const std::array<d
   rho_l_ = rho_l;
   mu_l_ = mu_l;
   for (int d = 0; d < 3; ++d) gravity_[d] = g[std::size_t(d)];
+  shape_ = Shape{};  // Eo depends on them
 }
 
 double FixBubbleForces::stokes_number(double d, double rho_g) const {

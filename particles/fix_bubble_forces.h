@@ -67,6 +67,11 @@ class FixBubbleForces : public Fix {
   char *couple_id_ = nullptr;
   class FixBubbleCouple *couple_ = nullptr;
   int off_u_ = -1, off_grad_p_ = -1, off_DuDt_ = -1, off_curl_ = -1, off_eps_ = -1;
+  // the last bubble's size and mass, and the Eotvos numbers and wall coefficient they give
+  struct Shape {
+    double d = -1, m = -1, Eo = 0, Eo_d = 0, Cw = 0;
+  };
+  mutable Shape shape_;
   mutable std::vector<double> values_;
   // (flow-grid cell, id, local index) of the group's bubbles, sorted: the order of a step
   std::vector<std::tuple<std::uint64_t, tagint, int>> order_;

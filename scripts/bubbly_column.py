@@ -350,13 +350,17 @@ fix dsmc all dsmc/bubble seed ${seed}
 # a re-balance every balance_every flow steps, when the most loaded rank holds 5 %% more bubbles
 # than the mean (fix bubble/couple re-maps the coupling after each change of the sub-domains);
 # after the sparger, whose insertion checks the ghosts of the sub-domains as they are
+# rcb_scopes counts the scopes at the end of a step (fix store/state) and weighs with that count:
+# compute coord/atom builds a neighbour list, which inside fix balance's pre_exchange (atoms not
+# yet moved to their sub-domains) crashes LAMMPS
 if "${balance} == shift" then &
   "fix balance all balance $(v_balance_every*v_bubbly_substeps) 1.05 shift xyz 10 1.02" &
   elif "${balance} == rcb" &
   "fix balance all balance $(v_balance_every*v_bubbly_substeps) 1.05 rcb" &
   elif "${balance} == rcb_scopes" &
   "compute balance_scope all coord/atom cutoff %(scope)s" &
-  "variable balance_weight atom 1+c_balance_scope/%(scope_weight)s" &
+  "fix balance_scope all store/state $(v_balance_every*v_bubbly_substeps) c_balance_scope" &
+  "variable balance_weight atom 1+f_balance_scope/%(scope_weight)s" &
   "fix balance all balance $(v_balance_every*v_bubbly_substeps) 1.05 rcb weight var balance_weight" &
   elif "${balance} != brick" &
   "print 'ERROR: in.column: balance must be brick, shift, rcb or rcb_scopes, not ${balance}'" &

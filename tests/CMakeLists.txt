@@ -296,13 +296,14 @@ foreach(p p1 p2 p3)
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
 
-# the filling T1 column re-balanced (fix balance rcb every 5 flow steps, the coupler re-mapping)
-# against LAMMPS's fixed brick on 1:3: even bubble-steps per rank, the same column
+# the filling T1 column re-balanced (fix balance rcb, and rcb weighted by the DSMC scopes, every
+# 5 flow steps, the coupler re-mapping) against LAMMPS's fixed brick on 1:3: even bubble-steps
+# per rank, the same column
 add_test(NAME coupling_column_balanced
          COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/balanced.py
                  --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
                  --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/bubble-column-t1
-                 --steps 150 --layout 1:3 --mode rcb)
+                 --steps 150 --layout 1:3 --mode rcb,rcb_scopes)
 set_tests_properties(coupling_column_balanced PROPERTIES LABELS "mpi;regression" TIMEOUT 900)
 
 # the coupled checkpoint: flow checkpoint + LAMMPS restart, continued bitwise

@@ -8,7 +8,9 @@
 // only); fix bubble/couple calls it, tests/unit/test_mapping.cpp checks it.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <vector>
 
 #include "bubbly/coupler/box.h"
 #include "bubbly/coupler/fixed_sum.h"
@@ -88,20 +90,32 @@ inline void gather(const Stencil &st, const coupler::IndexBox &box, const double
   detail::accumulate<0>(st, box, by_cell, nc, values);
 }
 
-// sums (component-major over its box, a CellStore<double>) += w f for components c < 3: the
-// same sums in the same order as sums.at(c, i, j, k) cell by cell
-template <class Store>
-void scatter3(const Stencil &st, const double f[3], Store &sums) {
-  const std::size_t plane = std::size_t(sums.box.cells());
-  double *data = sums.data.data();
+// a 3-vector per cell of a box, the three components of a cell side by side (a bubble's
+// scatter then touches one cache line per cell, not one in each of three planes)
+struct CellVectors {
+  coupler::IndexBox box;
+  std::vector<double> data;
+  void resize(const coupler::IndexBox &b) {
+    box = b;
+    data.assign(3 * std::size_t(b.cells()), 0.0);
+  }
+  void zero() { std::fill(data.begin(), data.end(), 0.0); }
+  double *at(int i, int j, int k) { return &data[3 * std::size_t(box.offset(i, j, k))]; }
+  const double *at(int i, int j, int k) const {
+    return &data[3 * std::size_t(box.offset(i, j, k))];
+  }
+};
+
+// sums.at(cell)[c] += w f[c] over the stencil, c < 3
+inline void scatter3(const Stencil &st, const double f[3], CellVectors &sums) {
   for (int a = 0; a < st.count[2]; ++a)
     for (int b = 0; b < st.count[1]; ++b) {
       const double wzy = st.weight[2][a] * st.weight[1][b];
-      const std::size_t row = sums.index(0, st.cell[0][0], st.cell[1][b], st.cell[2][a]);
+      double *row = sums.at(st.cell[0][0], st.cell[1][b], st.cell[2][a]);
       for (int q = 0; q < st.count[0]; ++q) {
         const double w = wzy * st.weight[0][q];
-        double *cell = data + row + std::size_t(st.cell[0][q] - st.cell[0][0]);
-        for (int c = 0; c < 3; ++c) cell[std::size_t(c) * plane] += w * f[c];
+        double *cell = row + 3 * std::size_t(st.cell[0][q] - st.cell[0][0]);
+        for (int c = 0; c < 3; ++c) cell[c] += w * f[c];
       }
     }
 }

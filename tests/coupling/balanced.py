@@ -4,14 +4,14 @@ fixed brick: in.column's balance knob, the coupler re-mapping after every change
 sub-domains.
 
   balanced.py --flow FLOW --lmp LMP --plugin SO --case-dir cases/bubble-column-t1 [--steps 150]
-              [--layout 1:3] [--mode rcb]
+              [--layout 1:3] [--mode rcb[,rcb_scopes,shift]]
 
 While the column fills, the bubbles sit in its lower part, so a brick that splits the height
-gives its upper ranks nothing to do. Both runs start empty and go --steps flow steps; the
-balanced one re-balances every 5 flow steps. Checks:
+gives its upper ranks nothing to do. The runs start empty and go --steps flow steps; the
+balanced ones (each --mode) re-balance every 5 flow steps. Checks, for each mode:
 - the re-balanced run re-mapped the coupling (at least twice) and its bubble-steps per
-  rank are even: max/mean <= 1.15 over the run (the first re-balance comes after 5 flow steps),
-  and at most half the brick's excess;
+  rank are even: max/mean <= 1.15 over the run (the first re-balance comes after 5 flow steps;
+  not for rcb_scopes, which weighs crowded bubbles more), and at most half the brick's excess;
 - both conserve: the liquid impulse equals minus the bubbles' to round-off, the gas on the grid
   equals the bubbles' volume to round-off;
 - the same column: the bubbles inserted agree within 0.5 %, the gas hold-up and the bubbles'
@@ -66,13 +66,17 @@ def main():
     program_arguments(ap)
     ap.add_argument("--steps", type=int, default=150)
     ap.add_argument("--layout", default="1:3")
-    ap.add_argument("--mode", default="rcb", choices=["shift", "rcb"])
+    ap.add_argument("--mode", default="rcb", help="comma-separated: shift, rcb, rcb_scopes")
     args = ap.parse_args()
+    modes = args.mode.split(",")
+    for mode in modes:
+        if mode not in ("shift", "rcb", "rcb_scopes"):
+            ap.error("--mode %s: choose from shift, rcb, rcb_scopes" % mode)
     result = {}
-    for mode in ("brick", args.mode):
+    for mode in ["brick"] + modes:
         with tempfile.TemporaryDirectory() as work:
             result[mode] = column(args, work, mode)
-    brick, bal = result["brick"], result[args.mode]
+    brick = result["brick"]
     ok = True
 
     def check(good, text):
@@ -81,19 +85,25 @@ def main():
         print(text + (" ok" if good else " FAIL"))
 
     for mode, r in result.items():
-        print("%-5s on %s: bubble-steps per rank max/mean %.3f, %d re-maps, %d bubbles inserted, hold-up %.6f, "
+        print("%-10s on %s: bubble-steps per rank max/mean %.3f, %d re-maps, %d bubbles inserted, hold-up %.6f, "
               "rise %.5f m/s; impulse sum %.1e, gas grid/bubbles %.1e"
               % (mode, args.layout, r["ratio"], r["remaps"], r["inserted"], r["holdup"], r["rise"], r["impulse"],
                  r["gas"]))
         check(r["impulse"] < 1e-12 and r["gas"] < 1e-12, "  %s conserves impulse and gas to round-off:" % mode)
     # fix balance acts when the most loaded rank holds 5 % more than the mean: a few times while
     # the column fills
-    check(bal["remaps"] >= 2, "%s re-mapped the coupling %d times (>= 2):" % (args.mode, bal["remaps"]))
-    check(bal["ratio"] <= 1.15 and bal["ratio"] - 1 <= 0.5 * (brick["ratio"] - 1),
-          "%s evens the bubble-steps: max/mean %.3f against the brick's %.3f:" % (args.mode, bal["ratio"], brick["ratio"]))
-    for key, tol in (("inserted", 0.005), ("holdup", 0.02), ("rise", 0.02)):
-        dev = abs(bal[key] / brick[key] - 1)
-        check(dev <= tol, "%s: %s against the brick's, off by %.2e (bound %g):" % (key, args.mode, dev, tol))
+    # rcb_scopes weighs a bubble by 1 + n_Rs / 15 (its DSMC scope): near the nozzles, where the
+    # filling column's bubbles crowd, a rank holds fewer of them on purpose, so only the bound
+    # against the brick applies to its bubble-steps
+    for mode in modes:
+        bal = result[mode]
+        even = 1.15 if mode != "rcb_scopes" else brick["ratio"]
+        check(bal["remaps"] >= 2, "%s re-mapped the coupling %d times (>= 2):" % (mode, bal["remaps"]))
+        check(bal["ratio"] <= even and bal["ratio"] - 1 <= 0.5 * (brick["ratio"] - 1),
+              "%s evens the bubble-steps: max/mean %.3f against the brick's %.3f:" % (mode, bal["ratio"], brick["ratio"]))
+        for key, tol in (("inserted", 0.005), ("holdup", 0.02), ("rise", 0.02)):
+            dev = abs(bal[key] / brick[key] - 1)
+            check(dev <= tol, "%s: %s against the brick's, off by %.2e (bound %g):" % (key, mode, dev, tol))
     print("PASS" if ok else "FAIL")
     return 0 if ok else 1
 

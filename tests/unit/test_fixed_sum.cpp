@@ -40,3 +40,30 @@ TEST(FixedSum, OutOfRangeIsAnError) {
   EXPECT_THROW(to_fixed(2e9), std::range_error);
   EXPECT_THROW(to_fixed(std::nan("")), std::range_error);
 }
+
+TEST(FixedSum, BitConversionGivesTheLibrarysInteger) {
+  // every binade the range holds, both signs, and the rounding cases: exact halves (ties to
+  // even, odd and even neighbours), just above and below them, and values that round to 0
+  std::mt19937_64 rng(11);
+  std::vector<double> x = {0.0, -0.0, 1.0, -1.0, 0.5, std::ldexp(1.0, -96), std::ldexp(1.0, -97),
+                           std::ldexp(3.0, -97), std::ldexp(5.0, -98), std::ldexp(1.0, -98),
+                           std::ldexp(1.0, -150), 5e-324, std::nextafter(kFixedMaxMagnitude, 0.0)};
+  for (int e = -160; e < 30; ++e)
+    for (int n = 0; n < 200; ++n) {
+      const double m = 1.0 + double(rng() >> 12) * std::ldexp(1.0, -52);  // [1, 2)
+      x.push_back(std::ldexp(m, e));
+      // an exact half at 2^-96 resolution and its neighbours
+      const double half = std::ldexp(double(2 * (rng() % 1000000) + 1), -97 + int(rng() % 20));
+      x.push_back(half);
+      x.push_back(std::nextafter(half, 0.0));
+      x.push_back(std::nextafter(half, 1.0));
+    }
+  std::size_t checked = 0;
+  for (double v : x)
+    for (double s : {v, -v}) {
+      if (!(std::fabs(s) < kFixedMaxMagnitude)) continue;
+      EXPECT_TRUE(to_fixed(s) == to_fixed_reference(s)) << s;
+      ++checked;
+    }
+  EXPECT_GT(checked, 150000u);
+}

@@ -114,14 +114,14 @@ TEST(Mapping, ScatterConservesAndIsTheAdjointOfGather) {
       Stencil st;
       filter::make_stencil(x.data(), s.grid, s.n, st);
       const double f[3] = {0.3, -1.7, 2.9};
-      coupler::CellArray sums;
-      sums.resize(s.box, 3);
+      filter::CellVectors sums;
+      sums.resize(s.box);
       filter::scatter3(st, f, sums);
       double total[3] = {0, 0, 0}, dot = 0;
       coupler::for_each_cell(s.box, [&](int i, int j, int k) {
         for (int c = 0; c < 3; ++c) {
-          total[c] += sums.at(c, i, j, k);
-          dot += sums.at(c, i, j, k) * g.at(c, i, j, k);
+          total[c] += sums.at(i, j, k)[c];
+          dot += sums.at(i, j, k)[c] * g.at(c, i, j, k);
         }
       });
       double at_x[3];

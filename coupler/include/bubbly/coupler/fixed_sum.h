@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 
 namespace bubbly::coupler {
@@ -18,7 +19,34 @@ __extension__ using SignedFixed = __int128;
 constexpr int kFixedFractionBits = 96;
 constexpr double kFixedMaxMagnitude = 1073741824.0;  // 2^30 per contribution
 
+// round(x * 2^96) to nearest, ties to even, as a two's-complement Fixed: the integer that
+// nearbyint(ldexp(x, 96)) gives, taken from x's bits (x = m 2^(e - 1075) with a 53-bit m)
+// rather than through the library's double -> 128-bit conversion, which cost a few per cent of
+// a column's run (a bubble's volume deposit makes one conversion per stencil cell)
 inline Fixed to_fixed(double x) {
+  if (!(std::fabs(x) < kFixedMaxMagnitude))
+    throw std::range_error("deposit out of the fixed-point range (|x| < 2^30, finite)");
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const int e = int((bits >> 52) & 0x7ff);
+  if (e == 0) return 0;  // zero or subnormal: |x| 2^96 < 2^-926 rounds to 0
+  const std::uint64_t m = (bits & ((std::uint64_t(1) << 52) - 1)) | (std::uint64_t(1) << 52);
+  const int shift = e - 1075 + kFixedFractionBits;  // x 2^96 = m 2^shift, shift < 74 here
+  Fixed magnitude = 0;
+  if (shift >= 0) {
+    magnitude = Fixed(m) << shift;
+  } else if (shift > -64) {
+    const int r = -shift;
+    std::uint64_t q = m >> r;
+    const std::uint64_t rest = m & ((std::uint64_t(1) << r) - 1), half = std::uint64_t(1) << (r - 1);
+    if (rest > half || (rest == half && (q & 1))) ++q;
+    magnitude = q;
+  }  // else m 2^shift < 2^-11: 0
+  return (bits >> 63) ? Fixed(0) - magnitude : magnitude;
+}
+
+// the same integer by the library's conversions (the reference of tests/unit/test_fixed_sum.cpp)
+inline Fixed to_fixed_reference(double x) {
   if (!(std::fabs(x) < kFixedMaxMagnitude))
     throw std::range_error("deposit out of the fixed-point range (|x| < 2^30, finite)");
   // ldexp is exact (power of two); nearbyint rounds to nearest, so the conversion is exact
