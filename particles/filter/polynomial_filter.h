@@ -38,6 +38,21 @@ inline int axis_weights(double x, double x0, double h, int ncells, double n, int
                         double weight[], bool periodic = false) {
   const int first = int(std::floor((x - n - x0) / h));
   const int last = int(std::floor((x + n - x0) / h));
+  if ((periodic || (first >= 0 && last < ncells)) && last - first < kMaxCellsPerAxis) {
+    // nothing to fold (most bubbles): each cell takes one difference, the same as below
+    int count = 0;
+    double below = kernel_cumulative(x0 + first * h - x, n);
+    for (int m = first; m <= last; ++m) {
+      const double above = kernel_cumulative(x0 + (m + 1) * h - x, n);
+      const double w = std::max(0.0, above - below);
+      below = above;
+      if (w == 0.0) continue;
+      cell[count] = m;
+      weight[count] = w;
+      ++count;
+    }
+    return count;
+  }
   double folded[kMaxCellsPerAxis];
   int lo = ncells, hi = -1;
   // fold the virtual cells beyond a wall back in, as often as needed (a thin axis)

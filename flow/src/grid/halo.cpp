@@ -63,6 +63,13 @@ HaloExchange::HaloExchange(MPI_Comm comm, const std::vector<IndexBox> &boxes,
                                 }),
                  recv.end());
       self_ = recv;
+      for (const Region &r : self_) {
+        bool flat = true;
+        for (int d = 0; d < 3; ++d)
+          if (r.shift[std::size_t(d)] != 0 && !(periodic[std::size_t(d)] && cells[std::size_t(d)] == 1))
+            flat = false;
+        self_flat_.push_back(flat);
+      }
       continue;
     }
     auto send = regions_needed(theirs, source(rank_), cells, periodic);
@@ -75,7 +82,7 @@ HaloExchange::HaloExchange(MPI_Comm comm, const std::vector<IndexBox> &boxes,
   }
 }
 
-void HaloExchange::exchange(const std::vector<Field *> &fields) {
+void HaloExchange::exchange(const std::vector<Field *> &fields, bool skip_flat_images) {
   auto count = [](const std::vector<Region> &rs) {
     std::size_t n = 0;
     for (const auto &r : rs) n += std::size_t(r.cells.cells());
@@ -107,11 +114,14 @@ void HaloExchange::exchange(const std::vector<Field *> &fields) {
     MPI_Isend(l.send_buf.data(), int(l.send_buf.size()), MPI_DOUBLE, l.rank, 7, comm_, &req.back());
   }
   for (Field *f : fields)
-    for (const auto &r : self_)
+    for (std::size_t n = 0; n < self_.size(); ++n) {
+      if (skip_flat_images && self_flat_[n]) continue;
+      const Region &r = self_[n];
       coupler::for_each_row(r.cells, [&](int j, int k) {
         const double *from = row(*f, r, j, k, false);
         std::copy(from, from + r.cells.extent(0), row(*f, r, j, k, true));
       });
+    }
   MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
   for (auto &l : links_) {
     const double *in = l.recv_buf.data();

@@ -22,7 +22,10 @@ class HaloExchange {
                const std::array<bool, 3> &periodic, int halo,
                const std::array<bool, 3> &carry_high = {false, false, false});
   // Fills the halos of all given fields (one message per neighbour for all of them).
-  void exchange(const std::vector<Field *> &fields);
+  // `skip_flat_images`: leave out the images of this rank's own cells along periodic axes one
+  // cell thick (a 2D case's z), for a caller that reads the cell itself there instead (the
+  // multigrid: those images are copies of whole planes, most of a 2D step's halo traffic).
+  void exchange(const std::vector<Field *> &fields, bool skip_flat_images = false);
   const Padded &layout() const { return layout_; }
   int neighbours() const { return int(links_.size()); }
 
@@ -45,6 +48,7 @@ class HaloExchange {
   Padded layout_;
   std::vector<Link> links_;
   std::vector<Region> self_;  // periodic images of this rank's own cells
+  std::vector<bool> self_flat_;  // self_[n] shifted only along periodic axes one cell thick
 };
 
 }  // namespace bubbly::flow

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "grid/stencils.h"
 #include "solver/scheme.h"
@@ -370,7 +371,7 @@ StepReport FlowSolver::step() {
   clock.lap(times_.correction);
   if (open_) boundary_fluxes(rep);
   // the new level becomes the old one; the caller sets the next into eps() before the next step
-  eps_older_ = eps_old_;
+  std::swap(eps_older_, eps_old_);  // one field copy per step, not two
   eps_old_ = eps_;
   bdf2_ = true;
   time_ += s_.dt;

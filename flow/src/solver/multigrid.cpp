@@ -34,6 +34,7 @@ GeometricMultigrid::GeometricMultigrid(MPI_Comm comm, const std::vector<IndexBox
     l.edges = edges;
     l.owned = level_boxes[std::size_t(rank)];
     l.halo = std::make_unique<HaloExchange>(comm, level_boxes, n, periodic, 1, carry);
+    for (std::size_t d = 0; d < 3; ++d) l.flat[d] = periodic[d] && n[d] == 1;
     const Padded &p = l.halo->layout();
     for (Field *f : {&l.w[0], &l.w[1], &l.w[2], &l.inv_diag, &l.x, &l.b, &l.r}) *f = Field(p, 0.0);
     const std::int64_t total = std::int64_t(n[0]) * n[1] * n[2];
@@ -135,28 +136,31 @@ void GeometricMultigrid::update() {
 void GeometricMultigrid::smooth(Level &l, int first_colour, bool x_is_zero) {
   const Padded &p = l.halo->layout();
   const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
+  // where x is read across a face: along a flat axis the cell's own value, which its image holds
+  const std::ptrdiff_t xx = l.flat[0] ? 0 : 1, xy = l.flat[1] ? 0 : sy, xz = l.flat[2] ? 0 : sz;
   const double *wx = l.w[0].data(), *wy = l.w[1].data(), *wz = l.w[2].data();
   const double *id = l.inv_diag.data(), *b = l.b.data();
   double *x = l.x.data();
   for (int pass = 0; pass < 2; ++pass) {
     const int colour = first_colour ^ pass;
     // the other colour's values, as every rank layout sees them (global parity)
-    if (!(x_is_zero && pass == 0)) l.halo->exchange({&l.x});
+    if (!(x_is_zero && pass == 0)) l.halo->exchange({&l.x}, true);
     coupler::for_each_row(l.owned, [&](int j, int k) {
       const int i0 = l.owned.lo[0] + ((l.owned.lo[0] + j + k + colour) & 1);
       const std::ptrdiff_t base = std::ptrdiff_t(p.index(l.owned.lo[0], j, k)) - l.owned.lo[0];
       for (std::ptrdiff_t o = base + i0; o < base + l.owned.hi[0]; o += 2)
-        x[o] = (b[o] + wx[o] * x[o - 1] + wx[o + 1] * x[o + 1] + wy[o] * x[o - sy] +
-                wy[o + sy] * x[o + sy] + wz[o] * x[o - sz] + wz[o + sz] * x[o + sz]) *
+        x[o] = (b[o] + wx[o] * x[o - xx] + wx[o + 1] * x[o + xx] + wy[o] * x[o - xy] +
+                wy[o + sy] * x[o + xy] + wz[o] * x[o - xz] + wz[o + sz] * x[o + xz]) *
                id[o];
     });
   }
 }
 
 void GeometricMultigrid::residual(Level &l) {
-  l.halo->exchange({&l.x});
+  l.halo->exchange({&l.x}, true);
   const Padded &p = l.halo->layout();
   const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
+  const std::ptrdiff_t xx = l.flat[0] ? 0 : 1, xy = l.flat[1] ? 0 : sy, xz = l.flat[2] ? 0 : sz;
   const double *wx = l.w[0].data(), *wy = l.w[1].data(), *wz = l.w[2].data();
   const double *b = l.b.data(), *x = l.x.data();
   double *r = l.r.data();
@@ -164,14 +168,14 @@ void GeometricMultigrid::residual(Level &l) {
     const std::ptrdiff_t row = std::ptrdiff_t(p.index(l.owned.lo[0], j, k));
     for (std::ptrdiff_t o = row; o < row + l.owned.extent(0); ++o) {
       const double diag = wx[o] + wx[o + 1] + wy[o] + wy[o + sy] + wz[o] + wz[o + sz];
-      r[o] = b[o] - (diag * x[o] - wx[o] * x[o - 1] - wx[o + 1] * x[o + 1] - wy[o] * x[o - sy] -
-                     wy[o + sy] * x[o + sy] - wz[o] * x[o - sz] - wz[o + sz] * x[o + sz]);
+      r[o] = b[o] - (diag * x[o] - wx[o] * x[o - xx] - wx[o + 1] * x[o + xx] - wy[o] * x[o - xy] -
+                     wy[o + sy] * x[o + xy] - wz[o] * x[o - xz] - wz[o + sz] * x[o + xz]);
     }
   });
 }
 
 void GeometricMultigrid::restrict_to(Level &fine, Level &coarse) {
-  fine.halo->exchange({&fine.r});  // a coarse cell's second children may be the neighbour's
+  fine.halo->exchange({&fine.r}, true);  // a coarse cell's second children may be the neighbour's
   coupler::for_each_cell(coarse.owned, [&](int I, int J, int K) {
     const std::array<int, 3> C{I, J, K};
     std::array<int, 3> lo{}, hi{};
@@ -188,7 +192,7 @@ void GeometricMultigrid::restrict_to(Level &fine, Level &coarse) {
 }
 
 void GeometricMultigrid::prolong_from(Level &coarse, Level &fine) {
-  coarse.halo->exchange({&coarse.x});  // a fine rank's first parent may be the neighbour's
+  coarse.halo->exchange({&coarse.x}, true);  // a fine rank's first parent may be the neighbour's
   const std::array<int, 3> r = fine.ratio;
   coupler::for_each_cell(fine.owned, [&](int i, int j, int k) {
     fine.x(i, j, k) += coarse.x(i / r[0], j / r[1], k / r[2]);

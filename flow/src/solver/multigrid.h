@@ -61,6 +61,9 @@ class GeometricMultigrid {
     std::array<std::vector<double>, 3> edges;  // cell boundaries along each axis, fine cells
     IndexBox owned;
     std::unique_ptr<HaloExchange> halo;
+    // periodic axes one cell thick: a cell's neighbours along them are its own images, so the
+    // smoother and the residual read the cell itself (the same bits) and skip their exchange
+    std::array<bool, 3> flat{};
     std::array<Field, 3> w;
     Field inv_diag, x, b, r;
   };
