@@ -380,7 +380,7 @@ void FixBubbleCouple::rebuild() {
   }
   fields_.resize(box, cpl::total_components(fields_out_));
   deposits_.resize(box, cpl::total_components(fields_in_));
-  liquid_force_.resize(box);
+  records_.resize(box, std::size_t(fields_.components) + 3);
   double mine[6] = {domain->sublo[0], domain->sublo[1], domain->sublo[2],
                     domain->subhi[0], domain->subhi[1], domain->subhi[2]};
   std::vector<double> all(std::size_t(6 * comm->nprocs));
@@ -407,14 +407,24 @@ void FixBubbleCouple::receive_fields() {
     check_selftest_fields();
     return;
   }
+  // into the records (rebuild() sized them for this box), leaving the force sums as they are
   const int nc = fields_.components;
-  const std::size_t cells = std::size_t(fields_.box.cells());
-  fields_by_cell_.resize(cells * std::size_t(nc));
+  const std::size_t cells = std::size_t(fields_.box.cells()), stride = records_.stride;
+  double *to = records_.data.data();
   for (int c = 0; c < nc; ++c) {
     const double *src = &fields_.data[std::size_t(c) * cells];
-    for (std::size_t q = 0; q < cells; ++q)
-      fields_by_cell_[q * std::size_t(nc) + std::size_t(c)] = src[q];
+    for (std::size_t q = 0; q < cells; ++q) to[q * stride + std::size_t(c)] = src[q];
   }
+}
+
+bubbly::filter::CellVectors FixBubbleCouple::liquid_forces() const {
+  bubbly::filter::CellVectors out;
+  out.resize(records_.box);
+  cpl::for_each_cell(records_.box, [&](int i, int j, int k) {
+    const double *f = records_.at(i, j, k) + fields_.components;
+    for (int c = 0; c < 3; ++c) out.at(i, j, k)[c] = f[c];
+  });
+  return out;
 }
 
 void FixBubbleCouple::setup(int /*vflag*/) {
@@ -453,7 +463,7 @@ void FixBubbleCouple::remap() {
   // deposits it there at the end of the flow step, seed eq. 13's time average)
   remap_timer_.start();
   remap_timer_.count(1);
-  bubbly::filter::CellVectors old = std::move(liquid_force_);
+  const bubbly::filter::CellVectors old = liquid_forces();
   try {
     coupler_->notify_rebuild(block_);
   } catch (const cpl::Error &e) {
@@ -470,7 +480,7 @@ void FixBubbleCouple::carry_liquid_force(const bubbly::filter::CellVectors &old)
   // boundaries a little), else it goes to the first rank whose new box does (the boxes tile
   // the grid, so one always does)
   const int np = comm->nprocs;
-  const cpl::IndexBox mine = liquid_force_.box;
+  const cpl::IndexBox mine = records_.box;
   int corners[6] = {mine.lo[0], mine.lo[1], mine.lo[2], mine.hi[0], mine.hi[1], mine.hi[2]};
   std::vector<int> all(std::size_t(6 * np));
   MPI_Allgather(corners, 6, MPI_INT, all.data(), 6, MPI_INT, world);
@@ -488,7 +498,7 @@ void FixBubbleCouple::carry_liquid_force(const bubbly::filter::CellVectors &old)
       const double *f = old.at(i, j, k);
       if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0) return;
       if (mine.contains(i, j, k)) {
-        for (int c = 0; c < 3; ++c) liquid_force_.at(i, j, k)[c] += f[c];
+        for (int c = 0; c < 3; ++c) force_at(i, j, k)[c] += f[c];
         return;
       }
       int r = 0;
@@ -519,7 +529,7 @@ void FixBubbleCouple::carry_liquid_force(const bubbly::filter::CellVectors &old)
                 recv_counts.data(), recv_offsets.data(), MPI_DOUBLE, world);
   for (std::size_t q = 0; q + 5 < recv.size(); q += 6) {
     const int i = int(recv[q]), j = int(recv[q + 1]), k = int(recv[q + 2]);
-    for (int c = 0; c < 3; ++c) liquid_force_.at(i, j, k)[c] += recv[q + 3 + std::size_t(c)];
+    for (int c = 0; c < 3; ++c) force_at(i, j, k)[c] += recv[q + 3 + std::size_t(c)];
   }
 }
 
@@ -659,8 +669,8 @@ const FixBubbleCouple::Stencil &FixBubbleCouple::stencil_at(const double x[3]) c
 }
 
 void FixBubbleCouple::interpolate(const double x[3], double *values) const {
-  bubbly::filter::gather(stencil_at(x), fields_.box, fields_by_cell_.data(), fields_.components,
-                         values);
+  bubbly::filter::gather(stencil_at(x), records_.box, records_.data.data(), fields_.components,
+                         values, records_.stride);
 }
 
 double FixBubbleCouple::self_fraction_per_volume(const double x[3]) const {
@@ -678,7 +688,7 @@ std::uint64_t FixBubbleCouple::cell_key(const double x[3]) const {
 
 void FixBubbleCouple::add_liquid_force(const double x[3], const double f[3]) {
   // every bubble at every bubble step (the stencil computed once per position)
-  bubbly::filter::scatter3(stencil_at(x), f, liquid_force_);
+  bubbly::filter::scatter3(stencil_at(x), f, records_, std::size_t(fields_.components));
 }
 
 void FixBubbleCouple::deposit_bubbles() {
@@ -702,9 +712,10 @@ void FixBubbleCouple::deposit_bubbles() {
     }
   }
   for (int c = 0; c < 3; ++c) liquid_force_total_[c] = 0;
-  cpl::for_each_cell(liquid_force_.box, [&](int i, int j, int k) {
+  cpl::for_each_cell(records_.box, [&](int i, int j, int k) {
+    double *phi = force_at(i, j, k);
     for (int c = 0; c < 3; ++c) {
-      const double f = liquid_force_.at(i, j, k)[c];
+      const double f = phi[c];
       if (f == 0.0) continue;
       if (!std::isfinite(f) || std::fabs(f) >= 1e9)
         error->one(FLERR, fmt::format("fix bubble/couple: the force on the liquid in cell ({}, {}, "
@@ -716,7 +727,10 @@ void FixBubbleCouple::deposit_bubbles() {
     }
   });
   for (int c = 0; c < 3; ++c) liquid_impulse_[c] += liquid_force_total_[c] * update->dt * substeps_;
-  liquid_force_.zero();
+  cpl::for_each_cell(records_.box, [&](int i, int j, int k) {
+    double *phi = force_at(i, j, k);
+    phi[0] = phi[1] = phi[2] = 0.0;
+  });
 }
 
 void FixBubbleCouple::check_selftest_fields() {

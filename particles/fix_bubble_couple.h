@@ -99,7 +99,11 @@ class FixBubbleCouple : public Fix {
   void stencil(const double x[3], Stencil &s) const;
   mutable Stencil cached_stencil_;
   mutable double cached_x_[3] = {NAN, NAN, NAN};
-  std::vector<double> fields_by_cell_;  // fields_ cell-major: the components of a cell together
+  // per cell of fields_.box: fields_'s components, then this flow step's liquid-force sums phi
+  // (N, 3 components), side by side (filter/mapping.h CellRecords)
+  bubbly::filter::CellRecords records_;
+  double *force_at(int i, int j, int k) { return records_.at(i, j, k) + fields_.components; }
+  bubbly::filter::CellVectors liquid_forces() const;  // a copy of phi over records_.box
   void check_selftest_fields();
   [[noreturn]] void fail(const bubbly::coupler::Error &e);
 
@@ -123,7 +127,6 @@ class FixBubbleCouple : public Fix {
   bubbly::PhaseTimer deposit_timer_, exchange_timer_, remap_timer_, run_timer_;
   double filter_width_ = 0;  // half-width n of the kernel, m (0: 1.5 x the largest spacing)
   int volume_component_ = -1, force_component_ = -1;  // in fields_in
-  bubbly::filter::CellVectors liquid_force_;         // this flow step's phi, N (3 components)
   double bubble_volume_ = 0, deposited_volume_ = 0;   // last block, this rank
   double liquid_force_total_[3] = {0, 0, 0};          // last block's phi summed, this rank
   double liquid_impulse_[3] = {0, 0, 0};  // sum over blocks of phi dt_flow, N s, this rank

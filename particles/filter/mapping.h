@@ -41,20 +41,20 @@ inline int stencil_outside(const Stencil &st, const coupler::IndexBox &box) {
 
 namespace detail {
 // sum[c] += w * field_c over the stencil for c < n, n = NC when NC > 0 (known at compile time,
-// so that the sums can stay in registers), else nc
+// so that the sums can stay in registers), else nc; a cell's record is `stride` values
 template <int NC>
-void accumulate(const Stencil &st, const coupler::IndexBox &box, const double *by_cell, int nc,
-                double *sum) {
+void accumulate(const Stencil &st, const coupler::IndexBox &box, const double *by_cell,
+                std::size_t stride, int nc, double *sum) {
   const std::size_t n = NC > 0 ? std::size_t(NC) : std::size_t(nc);
   for (int a = 0; a < st.count[2]; ++a)
     for (int b = 0; b < st.count[1]; ++b) {
       const double wzy = st.weight[2][a] * st.weight[1][b];
       const double *row =
-          by_cell + std::size_t(box.offset(st.cell[0][0], st.cell[1][b], st.cell[2][a])) * n;
+          by_cell + std::size_t(box.offset(st.cell[0][0], st.cell[1][b], st.cell[2][a])) * stride;
       for (int q = 0; q < st.count[0]; ++q) {
         const double w = wzy * st.weight[0][q];
         // the cells of one row along x are consecutive: cell[0][q] = cell[0][0] + q
-        const double *cell = row + std::size_t(st.cell[0][q] - st.cell[0][0]) * n;
+        const double *cell = row + std::size_t(st.cell[0][q] - st.cell[0][0]) * stride;
         for (std::size_t c = 0; c < n; ++c) sum[c] += w * cell[c];
       }
     }
@@ -66,15 +66,15 @@ void accumulate(const Stencil &st, const coupler::IndexBox &box, const double *b
 constexpr int kUnrolledComponents = 16;
 
 template <int NC>
-bool gather_unrolled(const Stencil &st, const coupler::IndexBox &box, const double *by_cell, int nc,
-                     double *values) {
+bool gather_unrolled(const Stencil &st, const coupler::IndexBox &box, const double *by_cell,
+                     std::size_t stride, int nc, double *values) {
   if constexpr (NC == 0) {
     return false;
   } else {
-    if (nc != NC) return gather_unrolled<NC - 1>(st, box, by_cell, nc, values);
+    if (nc != NC) return gather_unrolled<NC - 1>(st, box, by_cell, stride, nc, values);
     double sum[NC];
     for (int c = 0; c < NC; ++c) sum[c] = 0.0;
-    accumulate<NC>(st, box, by_cell, nc, sum);
+    accumulate<NC>(st, box, by_cell, stride, nc, sum);
     for (int c = 0; c < NC; ++c) values[c] = sum[c];
     return true;
   }
@@ -82,39 +82,47 @@ bool gather_unrolled(const Stencil &st, const coupler::IndexBox &box, const doub
 }  // namespace detail
 
 // values[c] = sum of w * field_c over the stencil, c < nc, from fields stored cell-major over
-// `box` (the nc components of a cell together)
+// `box` (the nc components of a cell together, first in a record of `stride` >= nc values)
 inline void gather(const Stencil &st, const coupler::IndexBox &box, const double *by_cell, int nc,
-                   double *values) {
-  if (detail::gather_unrolled<detail::kUnrolledComponents>(st, box, by_cell, nc, values)) return;
+                   double *values, std::size_t stride = 0) {
+  if (stride == 0) stride = std::size_t(nc);
+  if (detail::gather_unrolled<detail::kUnrolledComponents>(st, box, by_cell, stride, nc, values))
+    return;
   for (int c = 0; c < nc; ++c) values[c] = 0.0;
-  detail::accumulate<0>(st, box, by_cell, nc, values);
+  detail::accumulate<0>(st, box, by_cell, stride, nc, values);
 }
 
-// a 3-vector per cell of a box, the three components of a cell side by side (a bubble's
-// scatter then touches one cache line per cell, not one in each of three planes)
-struct CellVectors {
+// a record of `stride` values per cell of a box, a cell's values side by side: fix
+// bubble/couple keeps the liquid's fields a bubble gathers and the force sums it scatters in
+// one record, so that the scatter after a gather at the same place finds its cache lines loaded
+struct CellRecords {
   coupler::IndexBox box;
+  std::size_t stride = 0;
   std::vector<double> data;
-  void resize(const coupler::IndexBox &b) {
+  void resize(const coupler::IndexBox &b, std::size_t values_per_cell) {
     box = b;
-    data.assign(3 * std::size_t(b.cells()), 0.0);
+    stride = values_per_cell;
+    data.assign(stride * std::size_t(b.cells()), 0.0);
   }
-  void zero() { std::fill(data.begin(), data.end(), 0.0); }
-  double *at(int i, int j, int k) { return &data[3 * std::size_t(box.offset(i, j, k))]; }
+  double *at(int i, int j, int k) { return &data[stride * std::size_t(box.offset(i, j, k))]; }
   const double *at(int i, int j, int k) const {
-    return &data[3 * std::size_t(box.offset(i, j, k))];
+    return &data[stride * std::size_t(box.offset(i, j, k))];
   }
 };
+// three values per cell (a CellRecords of stride 3)
+struct CellVectors : CellRecords {
+  void resize(const coupler::IndexBox &b) { CellRecords::resize(b, 3); }
+};
 
-// sums.at(cell)[c] += w f[c] over the stencil, c < 3
-inline void scatter3(const Stencil &st, const double f[3], CellVectors &sums) {
+// sums.at(cell)[offset + c] += w f[c] over the stencil, c < 3
+inline void scatter3(const Stencil &st, const double f[3], CellRecords &sums, std::size_t offset = 0) {
   for (int a = 0; a < st.count[2]; ++a)
     for (int b = 0; b < st.count[1]; ++b) {
       const double wzy = st.weight[2][a] * st.weight[1][b];
-      double *row = sums.at(st.cell[0][0], st.cell[1][b], st.cell[2][a]);
+      double *row = sums.at(st.cell[0][0], st.cell[1][b], st.cell[2][a]) + offset;
       for (int q = 0; q < st.count[0]; ++q) {
         const double w = wzy * st.weight[0][q];
-        double *cell = row + 3 * std::size_t(st.cell[0][q] - st.cell[0][0]);
+        double *cell = row + sums.stride * std::size_t(st.cell[0][q] - st.cell[0][0]);
         for (int c = 0; c < 3; ++c) cell[c] += w * f[c];
       }
     }
