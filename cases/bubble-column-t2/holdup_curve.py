@@ -6,7 +6,7 @@ asked for, and plots the curve beside the drift-flux estimate from bubbly's own 
 (scripts/drift_flux.py: uniform aeration, no liquid circulation, the swarm slip of seed Table 2).
 
   holdup_curve.py [--case case.toml] [--vs 0.01,0.02,0.03,0.04,0.05] [--time 20] [--from 10]
-                  [--layout A:B] [--out DIR] [--report-only] [--merge CSV]
+                  [--layout A:B] [--out DIR] [--report-only] [--merge CSV] [--half-step-from VS]
 
   --case         the T2 case file beside this script (case.toml: 5 mm cells; case-10mm.toml)
   --time/--from  run length and the start of the averaging window, s
@@ -15,6 +15,10 @@ asked for, and plots the curve beside the drift-flux estimate from bubbly's own 
   --merge        an earlier holdup_curve.csv (e.g. results/holdup_curve-10mm.csv): its points at
                  the v_s that have no run in --out join the table and the plot (a curve built
                  over several sessions)
+  --half-step-from  runs at this v_s (m/s) and above take half the case's flow step with half its
+                 bubble sub-steps (the bubble step kept; default 0.035): at 4 cm/s the 10 mm
+                 case's 5 ms step let the start-up circulation reach CFL 1 at 3.4 s, when the
+                 bubble front met the top (README.md)
 Writes DIR/holdup_curve.csv and DIR/holdup_curve.png and prints the table.
 """
 import argparse
@@ -37,7 +41,7 @@ def column_volume(case_path):
     c = tomllib.load(open(case_path, "rb"))
     lo, hi = c["domain"]["lo"], c["domain"]["hi"]
     return (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]), (hi[0] - lo[0]) * (hi[1] - lo[1]), \
-        c["time"]["dt"]
+        c["time"]["dt"], c["coupling"]["substeps"]
 
 
 def holdup_series(out, volume):
@@ -76,6 +80,7 @@ def main():
     ap.add_argument("--out")
     ap.add_argument("--report-only", action="store_true")
     ap.add_argument("--merge")
+    ap.add_argument("--half-step-from", type=float, default=0.035)
     a = ap.parse_args()
     case = os.path.join(HERE, a.case)
     if not os.path.exists(case):
@@ -83,15 +88,23 @@ def main():
     if not 0 <= a.start < a.time:
         sys.exit("holdup_curve.py: --from %g must lie in [0, --time %g)" % (a.start, a.time))
     speeds = [float(v) for v in a.vs.split(",")]
-    volume, area, dt = column_volume(case)
+    volume, area, dt, substeps = column_volume(case)
     out = a.out or os.path.join(ROOT, "out", "t2-holdup-" + os.path.splitext(a.case)[0])
-    steps = int(round(a.time / dt))
     rows = []
     for vs in speeds:
         run_dir = os.path.join(out, "vs-%.3f" % vs)
         if not a.report_only:
+            step, sets = dt, []
+            if vs >= a.half_step_from:
+                if substeps % 2:
+                    sys.exit("holdup_curve.py: v_s = %g m/s wants half the flow step with the bubble step "
+                             "kept, but %s takes %d bubble steps per flow step (odd)" % (vs, a.case, substeps))
+                step = dt / 2
+                sets = ["--set", "time.dt=%r" % step, "--set", "coupling.substeps=%d" % (substeps // 2)]
+                print("v_s = %g m/s >= --half-step-from %g: flow step %g s, %d bubble steps in it"
+                      % (vs, a.half_step_from, step, substeps // 2))
             cmd = [os.path.join(ROOT, "scripts", "bubbly"), "run", case, "--var", "vs=%g" % vs,
-                   "--steps", str(steps), "--out", run_dir, "--no-post"]
+                   "--steps", str(int(round(a.time / step))), "--out", run_dir, "--no-post"] + sets
             if a.layout:
                 cmd += ["--layout", a.layout]
             print("+ " + " ".join(cmd), flush=True)
