@@ -724,13 +724,10 @@ void FixBubbleCouple::deposit_bubbles() {
                                       i, j, k, f, update->ntimestep));
       deposits_.at(force_component_ + c, i, j, k) = cpl::to_fixed(f);
       liquid_force_total_[c] += f;
+      phi[c] = 0.0;  // the next flow step's sum starts here
     }
   });
   for (int c = 0; c < 3; ++c) liquid_impulse_[c] += liquid_force_total_[c] * update->dt * substeps_;
-  cpl::for_each_cell(records_.box, [&](int i, int j, int k) {
-    double *phi = force_at(i, j, k);
-    phi[0] = phi[1] = phi[2] = 0.0;
-  });
 }
 
 void FixBubbleCouple::check_selftest_fields() {

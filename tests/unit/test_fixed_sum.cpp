@@ -8,6 +8,18 @@
 
 using namespace bubbly::coupler;
 
+namespace {
+// the integer to_fixed must give, by the library's conversions
+Fixed to_fixed_reference(double x) {
+  if (!(std::fabs(x) < kFixedMaxMagnitude))
+    throw std::range_error("deposit out of the fixed-point range (|x| < 2^30, finite)");
+  // ldexp is exact (power of two); nearbyint rounds to nearest, so the conversion is exact
+  // for the integer it produces and independent of where it runs.
+  const double scaled = std::nearbyint(std::ldexp(x, kFixedFractionBits));
+  return Fixed(static_cast<SignedFixed>(scaled));
+}
+}  // namespace
+
 TEST(FixedSum, OrderAndGroupingDoNotChangeTheBits) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1e3, 1e3);

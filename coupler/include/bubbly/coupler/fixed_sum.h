@@ -45,16 +45,6 @@ inline Fixed to_fixed(double x) {
   return (bits >> 63) ? Fixed(0) - magnitude : magnitude;
 }
 
-// the same integer by the library's conversions (the reference of tests/unit/test_fixed_sum.cpp)
-inline Fixed to_fixed_reference(double x) {
-  if (!(std::fabs(x) < kFixedMaxMagnitude))
-    throw std::range_error("deposit out of the fixed-point range (|x| < 2^30, finite)");
-  // ldexp is exact (power of two); nearbyint rounds to nearest, so the conversion is exact
-  // for the integer it produces and independent of where it runs.
-  const double scaled = std::nearbyint(std::ldexp(x, kFixedFractionBits));
-  return Fixed(static_cast<SignedFixed>(scaled));
-}
-
 inline double from_fixed(Fixed f) {
   return std::ldexp(static_cast<double>(static_cast<SignedFixed>(f)), -kFixedFractionBits);
 }
