@@ -3,7 +3,8 @@
 //   variable-coefficient problem with an odd grid (regular: an outlet on any face; singular:
 //   walls only);
 // - a grid small enough to be its own coarsest level is solved exactly;
-// - on any rank layout the V-cycle is the same operator, bit for bit (run on 1 and 3 ranks).
+// - on any rank layout the V-cycle is the same operator, bit for bit (run on 1 and 3 ranks),
+//   with its small coarse levels held whole by every rank or distributed.
 // A is applied here by an independent global-array loop over the same face coefficients.
 #include <gtest/gtest.h>
 #include <mpi.h>
@@ -44,11 +45,13 @@ std::int64_t linear(const Problem &p, int i, int j, int k) {
   return i + std::int64_t(p.n[0]) * (j + std::int64_t(p.n[1]) * k);
 }
 
-std::unique_ptr<GeometricMultigrid> make(const Problem &p, MPI_Comm comm,
-                                         const std::vector<coupler::IndexBox> &boxes) {
+std::unique_ptr<GeometricMultigrid> make(
+    const Problem &p, MPI_Comm comm, const std::vector<coupler::IndexBox> &boxes,
+    std::int64_t redundant_cells = GeometricMultigrid::kRedundantCells) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  auto mg = std::make_unique<GeometricMultigrid>(comm, boxes, p.n, p.periodic, p.outlet_axis < 0);
+  auto mg = std::make_unique<GeometricMultigrid>(comm, boxes, p.n, p.periodic, p.outlet_axis < 0, 2,
+                                                 redundant_cells);
   for (int d = 0; d < 3; ++d) {
     coupler::IndexBox faces = boxes[std::size_t(rank)];
     if (!p.periodic[std::size_t(d)] && faces.hi[d] == p.n[std::size_t(d)]) faces.hi[d] += 1;
@@ -183,49 +186,68 @@ TEST(Multigrid, SmallGridIsSolvedExactly) {
 }
 
 // The V-cycle on the world communicator (ranks by Algorithm A.1, uneven boxes) gives bit for bit
-// what one rank gives: a periodic axis, an odd grid, an outlet, and the singular problem.
+// what one rank gives: a periodic axis, an odd grid, an outlet, and the singular problem; every
+// coarse level held whole by every rank from the first coarse one (21 x 14 x 37), from the
+// second (40 x 34 x 51), or none (redundant cells 0).
 TEST(Multigrid, SameOperatorOnEveryRankLayout) {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  for (int outlet : {-1, 2}) {
-    Problem p;
-    p.n = {21, 14, 37};
-    p.periodic = {true, false, false};
-    p.outlet_axis = outlet;
-    const auto boxes = coupler::decompose_a1(p.n, size);
-    auto mg = make(p, MPI_COMM_WORLD, boxes);
-    const std::vector<double> b = right_side(p, outlet < 0);
-    const auto &own = boxes[std::size_t(rank)];
-    std::vector<double> in, out(std::size_t(own.cells()));
-    coupler::for_each_cell(
-        own, [&](int i, int j, int k) { in.push_back(b[std::size_t(linear(p, i, j, k))]); });
-    mg->apply(in.data(), out.data());
-    // gather into global order on rank 0, and compare with the one-rank cycle there
-    std::vector<int> counts, displs;
-    int at = 0;
-    for (const auto &bx : boxes) {
-      counts.push_back(int(bx.cells()));
-      displs.push_back(at);
-      at += int(bx.cells());
+  struct Layout {
+    std::array<int, 3> n;
+    std::int64_t redundant_cells;
+  };
+  for (const Layout &g :
+       {Layout{{21, 14, 37}, GeometricMultigrid::kRedundantCells},
+        Layout{{40, 34, 51}, GeometricMultigrid::kRedundantCells}, Layout{{21, 14, 37}, 0}}) {
+    for (int outlet : {-1, 2}) {
+      Problem p;
+      p.n = g.n;
+      p.periodic = {true, false, false};
+      p.outlet_axis = outlet;
+      const auto boxes = coupler::decompose_a1(p.n, size);
+      auto mg = make(p, MPI_COMM_WORLD, boxes, g.redundant_cells);
+      const std::vector<double> b = right_side(p, outlet < 0);
+      const auto &own = boxes[std::size_t(rank)];
+      std::vector<double> in, out(std::size_t(own.cells()));
+      coupler::for_each_cell(
+          own, [&](int i, int j, int k) { in.push_back(b[std::size_t(linear(p, i, j, k))]); });
+      mg->apply(in.data(), out.data());
+      // gather into global order on rank 0, and compare with the one-rank cycle there
+      std::vector<int> counts, displs;
+      int at = 0;
+      for (const auto &bx : boxes) {
+        counts.push_back(int(bx.cells()));
+        displs.push_back(at);
+        at += int(bx.cells());
+      }
+      std::vector<double> all(static_cast<std::size_t>(at));
+      MPI_Gatherv(out.data(), int(out.size()), MPI_DOUBLE, all.data(), counts.data(), displs.data(),
+                  MPI_DOUBLE, 0, MPI_COMM_WORLD);
+      if (rank != 0) continue;
+      coupler::IndexBox whole;
+      whole.hi = p.n;
+      auto one = make(p, MPI_COMM_SELF, {whole});
+      std::vector<double> ref(b.size());
+      one->apply(b.data(), ref.data());
+      std::size_t q = 0, differ = 0;
+      for (const auto &bx : boxes)
+        coupler::for_each_cell(bx, [&](int i, int j, int k) {
+          if (all[q++] != ref[std::size_t(linear(p, i, j, k))]) ++differ;
+        });
+      std::printf(
+          "%d rank(s), %dx%dx%d, %s, %d levels (%d held whole): %zu of %zu values differ "
+          "from one rank\n",
+          size, p.n[0], p.n[1], p.n[2], outlet < 0 ? "singular" : "outlet", one->levels(),
+          mg->redundant_levels(), differ, ref.size());
+      if (size > 1 && g.redundant_cells > 0) {
+        EXPECT_GT(mg->redundant_levels(), 0);
+      }
+      if (g.redundant_cells == 0) {
+        EXPECT_EQ(mg->redundant_levels(), 0);
+      }
+      EXPECT_EQ(differ, 0u);
     }
-    std::vector<double> all(static_cast<std::size_t>(at));
-    MPI_Gatherv(out.data(), int(out.size()), MPI_DOUBLE, all.data(), counts.data(), displs.data(),
-                MPI_DOUBLE, 0, MPI_COMM_WORLD);
-    if (rank != 0) continue;
-    coupler::IndexBox whole;
-    whole.hi = p.n;
-    auto one = make(p, MPI_COMM_SELF, {whole});
-    std::vector<double> ref(b.size());
-    one->apply(b.data(), ref.data());
-    std::size_t q = 0, differ = 0;
-    for (const auto &bx : boxes)
-      coupler::for_each_cell(bx, [&](int i, int j, int k) {
-        if (all[q++] != ref[std::size_t(linear(p, i, j, k))]) ++differ;
-      });
-    std::printf("%d rank(s), %s, %d levels: %zu of %zu values differ from one rank\n", size,
-                outlet < 0 ? "singular" : "outlet", one->levels(), differ, ref.size());
-    EXPECT_EQ(differ, 0u);
   }
 }
 

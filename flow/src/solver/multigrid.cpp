@@ -17,10 +17,11 @@ int ceil_div(int a, int b) {
 GeometricMultigrid::GeometricMultigrid(MPI_Comm comm, const std::vector<IndexBox> &boxes,
                                        const std::array<int, 3> &cells,
                                        const std::array<bool, 3> &periodic, bool singular,
-                                       int smoothing_sweeps)
+                                       int smoothing_sweeps, std::int64_t redundant_cells)
     : comm_(comm), periodic_(periodic), singular_(singular), sweeps_(smoothing_sweeps) {
-  int rank = 0;
+  int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
   // the boundary face beyond a high wall belongs to the cell below it (an outlet's weight)
   const std::array<bool, 3> carry{!periodic[0], !periodic[1], !periodic[2]};
   std::vector<IndexBox> level_boxes = boxes;
@@ -32,12 +33,35 @@ GeometricMultigrid::GeometricMultigrid(MPI_Comm comm, const std::vector<IndexBox
     Level l;
     l.cells = n;
     l.edges = edges;
-    l.owned = level_boxes[std::size_t(rank)];
-    l.halo = std::make_unique<HaloExchange>(comm, level_boxes, n, periodic, 1, carry);
+    const std::int64_t total = std::int64_t(n[0]) * n[1] * n[2];
+    // the finest level is the caller's partition; a coarse one small enough is held whole
+    l.redundant = size > 1 && !levels_.empty() && total <= redundant_cells;
+    if (l.redundant) {
+      IndexBox whole;
+      whole.hi = n;
+      l.owned = whole;
+      l.share = whole;
+      l.halo = std::make_unique<HaloExchange>(MPI_COMM_SELF, std::vector<IndexBox>{whole}, n,
+                                              periodic, 1, carry);
+      if (!levels_.back().redundant) {
+        l.share = level_boxes[std::size_t(rank)];
+        int displ = 0;
+        for (const auto &b : level_boxes) {
+          l.gather_counts.push_back(int(b.cells()));
+          l.gather_displs.push_back(displ);
+          displ += int(b.cells());
+          coupler::for_each_cell(
+              b, [&](int i, int j, int k) { l.gather_index.push_back(i + n[0] * (j + n[1] * k)); });
+        }
+      }
+    } else {
+      l.owned = level_boxes[std::size_t(rank)];
+      l.share = l.owned;
+      l.halo = std::make_unique<HaloExchange>(comm, level_boxes, n, periodic, 1, carry);
+    }
     for (std::size_t d = 0; d < 3; ++d) l.flat[d] = periodic[d] && n[d] == 1;
     const Padded &p = l.halo->layout();
     for (Field *f : {&l.w[0], &l.w[1], &l.w[2], &l.inv_diag, &l.x, &l.b, &l.r}) *f = Field(p, 0.0);
-    const std::int64_t total = std::int64_t(n[0]) * n[1] * n[2];
     const bool coarsen = total > kCoarsestCells;  // total > 1, so some axis has 2+ cells
     if (coarsen)
       for (int d = 0; d < 3; ++d) l.ratio[std::size_t(d)] = n[std::size_t(d)] > 1 ? 2 : 1;
@@ -59,7 +83,9 @@ GeometricMultigrid::GeometricMultigrid(MPI_Comm comm, const std::vector<IndexBox
     }
   }
   // the coarsest level, gathered in rank order: counts and every entry's global linear index
+  // (held whole already: one "rank", this one, with every cell)
   const Level &c = levels_.back();
+  if (c.redundant) level_boxes = {c.owned};
   int displ = 0;
   for (const auto &b : level_boxes) {
     gather_counts_.push_back(int(b.cells()));
@@ -72,6 +98,18 @@ GeometricMultigrid::GeometricMultigrid(MPI_Comm comm, const std::vector<IndexBox
 }
 
 GeometricMultigrid::~GeometricMultigrid() = default;
+
+void GeometricMultigrid::gather_share(const Level &l, const std::vector<double> &mine, int per_cell,
+                                      std::vector<double> &all) const {
+  std::vector<int> counts(l.gather_counts), displs(l.gather_displs);
+  for (std::size_t q = 0; q < counts.size(); ++q) {
+    counts[q] *= per_cell;
+    displs[q] *= per_cell;
+  }
+  all.resize(std::size_t(per_cell) * l.gather_index.size());
+  MPI_Allgatherv(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), counts.data(),
+                 displs.data(), MPI_DOUBLE, comm_);
+}
 
 double GeometricMultigrid::centre_distance(const Level &l, int d, int face) const {
   const std::vector<double> &e = l.edges[std::size_t(d)];
@@ -106,7 +144,7 @@ void GeometricMultigrid::update() {
     Level &c = levels_[li + 1];
     for (int d = 0; d < 3; ++d) {
       const std::size_t dd = std::size_t(d);
-      IndexBox faces = c.owned;
+      IndexBox faces = c.share;
       if (!faces.empty() && !periodic_[dd] && faces.hi[d] == c.cells[dd]) faces.hi[d] += 1;
       coupler::for_each_cell(faces, [&](int I, int J, int K) {
         const std::array<int, 3> C{I, J, K};
@@ -128,6 +166,31 @@ void GeometricMultigrid::update() {
                                ? 0.0  // a single periodic layer couples only to itself
                                : sum * centre_distance(l, d, lo[dd]) / centre_distance(c, d, C[dd]);
       });
+    }
+    if (c.gathers()) {
+      // every share's low faces, and the face beyond a high wall where the share reaches it
+      std::vector<double> mine, all;
+      coupler::for_each_cell(c.share, [&](int I, int J, int K) {
+        const std::array<int, 3> C{I, J, K};
+        for (int d = 0; d < 3; ++d) mine.push_back(c.w[std::size_t(d)](I, J, K));
+        for (int d = 0; d < 3; ++d) {
+          const std::size_t dd = std::size_t(d);
+          const bool wall = !periodic_[dd] && C[dd] == c.cells[dd] - 1;
+          mine.push_back(wall ? c.w[dd](I + (d == 0), J + (d == 1), K + (d == 2)) : 0.0);
+        }
+      });
+      gather_share(c, mine, 6, all);
+      for (std::size_t e = 0; e < c.gather_index.size(); ++e) {
+        const int g = c.gather_index[e];
+        const std::array<int, 3> C{g % c.cells[0], (g / c.cells[0]) % c.cells[1],
+                                   g / (c.cells[0] * c.cells[1])};
+        for (int d = 0; d < 3; ++d) {
+          const std::size_t dd = std::size_t(d);
+          c.w[dd](C[0], C[1], C[2]) = all[6 * e + dd];
+          if (!periodic_[dd] && C[dd] == c.cells[dd] - 1)
+            c.w[dd](C[0] + (d == 0), C[1] + (d == 1), C[2] + (d == 2)) = all[6 * e + 3 + dd];
+        }
+      }
     }
   }
   factor_coarsest();
@@ -175,8 +238,9 @@ void GeometricMultigrid::residual(Level &l) {
 }
 
 void GeometricMultigrid::restrict_to(Level &fine, Level &coarse) {
-  fine.halo->exchange({&fine.r}, true);  // a coarse cell's second children may be the neighbour's
-  coupler::for_each_cell(coarse.owned, [&](int I, int J, int K) {
+  // a coarse cell's second children may be the neighbour's
+  if (!fine.redundant) fine.halo->exchange({&fine.r}, true);
+  coupler::for_each_cell(coarse.share, [&](int I, int J, int K) {
     const std::array<int, 3> C{I, J, K};
     std::array<int, 3> lo{}, hi{};
     for (std::size_t a = 0; a < 3; ++a) {
@@ -189,10 +253,23 @@ void GeometricMultigrid::restrict_to(Level &fine, Level &coarse) {
         for (int i = lo[0]; i < hi[0]; ++i) sum += fine.r(i, j, k);
     coarse.b(I, J, K) = sum;
   });
+  if (coarse.gathers()) {
+    std::vector<double> mine, all;
+    mine.reserve(std::size_t(coarse.share.cells()));
+    coupler::for_each_cell(coarse.share,
+                           [&](int I, int J, int K) { mine.push_back(coarse.b(I, J, K)); });
+    gather_share(coarse, mine, 1, all);
+    const std::array<int, 3> m = coarse.cells;
+    for (std::size_t e = 0; e < coarse.gather_index.size(); ++e) {
+      const int g = coarse.gather_index[e];
+      coarse.b(g % m[0], (g / m[0]) % m[1], g / (m[0] * m[1])) = all[e];
+    }
+  }
 }
 
 void GeometricMultigrid::prolong_from(Level &coarse, Level &fine) {
-  coarse.halo->exchange({&coarse.x}, true);  // a fine rank's first parent may be the neighbour's
+  // a fine rank's first parent may be the neighbour's
+  if (!coarse.redundant) coarse.halo->exchange({&coarse.x}, true);
   const std::array<int, 3> r = fine.ratio;
   coupler::for_each_cell(fine.owned, [&](int i, int j, int k) {
     fine.x(i, j, k) += coarse.x(i / r[0], j / r[1], k / r[2]);
@@ -243,8 +320,11 @@ void GeometricMultigrid::factor_coarsest() {
   }
   const std::size_t n = gather_index_.size();
   std::vector<double> all(6 * n);
-  MPI_Allgatherv(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), counts.data(),
-                 displs.data(), MPI_DOUBLE, comm_);
+  if (c.redundant)
+    all = mine;
+  else
+    MPI_Allgatherv(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), counts.data(),
+                   displs.data(), MPI_DOUBLE, comm_);
   std::vector<double> &a = cholesky_;
   a.assign(n * n, 0.0);
   const std::array<int, 3> m = c.cells;
@@ -295,8 +375,11 @@ void GeometricMultigrid::solve_coarsest() {
   std::vector<double> mine;
   mine.reserve(std::size_t(c.owned.cells()));
   coupler::for_each_cell(c.owned, [&](int i, int j, int k) { mine.push_back(c.b(i, j, k)); });
-  MPI_Allgatherv(mine.data(), int(mine.size()), MPI_DOUBLE, gathered_.data(), gather_counts_.data(),
-                 gather_displs_.data(), MPI_DOUBLE, comm_);
+  if (c.redundant)
+    gathered_ = mine;
+  else
+    MPI_Allgatherv(mine.data(), int(mine.size()), MPI_DOUBLE, gathered_.data(),
+                   gather_counts_.data(), gather_displs_.data(), MPI_DOUBLE, comm_);
   const std::size_t n = gathered_.size();
   std::vector<double> &y = solution_;
   for (std::size_t e = 0; e < n; ++e) y[std::size_t(gather_index_[e])] = gathered_[e];

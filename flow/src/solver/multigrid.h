@@ -20,10 +20,17 @@
 // the parent. The coarsest level (at most kCoarsestCells) is gathered on every rank and solved by a
 // dense Cholesky factor (with the constants added where the operator is singular). Boundary faces
 // carry their Dirichlet weight (outlets) or 0 (walls): the ghost values there stay 0.
+// Coarse levels of at most kRedundantCells on more than one rank are held whole by every rank:
+// their smoothing, residuals and transfers then need no halo exchange (a V-cycle made ~35 of
+// them on the T1 column at 2 ranks, most on levels of a few hundred cells), only one gather of
+// the right side where the cycle reaches the first such level. The arithmetic is that of the
+// distributed level (red-black updates read only the other colour; sums run in the same order),
+// so the cycle gives the same bits either way.
 #pragma once
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <vector>
@@ -36,10 +43,12 @@ namespace bubbly::flow {
 class GeometricMultigrid {
  public:
   static constexpr std::int64_t kCoarsestCells = 256;
+  static constexpr std::int64_t kRedundantCells = 4096;
 
   GeometricMultigrid(MPI_Comm comm, const std::vector<IndexBox> &boxes,
                      const std::array<int, 3> &cells, const std::array<bool, 3> &periodic,
-                     bool singular, int smoothing_sweeps = 2);
+                     bool singular, int smoothing_sweeps = 2,
+                     std::int64_t redundant_cells = kRedundantCells);
   ~GeometricMultigrid();
 
   // Fine face weights (1/h^2 included): weight(d)(i, j, k) on the low d-face of cell (i, j, k),
@@ -52,6 +61,10 @@ class GeometricMultigrid {
   void apply(const double *in, double *out);
 
   int levels() const { return int(levels_.size()); }
+  int redundant_levels() const {
+    return int(
+        std::count_if(levels_.begin(), levels_.end(), [](const Level &l) { return l.redundant; }));
+  }
   std::array<int, 3> coarsest_cells() const { return levels_.back().cells; }
 
  private:
@@ -66,7 +79,20 @@ class GeometricMultigrid {
     std::array<bool, 3> flat{};
     std::array<Field, 3> w;
     Field inv_diag, x, b, r;
+    // held whole by every rank (owned is the whole grid, halo is this rank's alone)
+    bool redundant = false;
+    // the cells whose weights and right side this rank restricts from the finer level: owned,
+    // or at the first redundant level its part of the distributed partition, which the
+    // gather below then gives to every rank (counts and displacements per rank, and each
+    // gathered cell's global linear index)
+    IndexBox share;
+    std::vector<int> gather_counts, gather_displs, gather_index;
+    bool gathers() const { return !gather_counts.empty(); }
   };
+  // every rank's share of a first redundant level into the whole level: `per_cell` values of
+  // each share cell (in for_each_cell order) into `all`, in gather order
+  void gather_share(const Level &l, const std::vector<double> &mine, int per_cell,
+                    std::vector<double> &all) const;
   // distance between the centres of the cells on both sides of face `face` along d (of the
   // cell and the boundary at a non-periodic end), in fine cells
   double centre_distance(const Level &l, int d, int face) const;
