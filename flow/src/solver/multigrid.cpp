@@ -82,6 +82,7 @@ GeometricMultigrid::GeometricMultigrid(MPI_Comm comm, const std::vector<IndexBox
       }
     }
   }
+  operand_ = Field(levels_.front().halo->layout(), 0.0);
   // the coarsest level, gathered in rank order: counts and every entry's global linear index
   // (held whole already: one "rank", this one, with every cell)
   const Level &c = levels_.back();
@@ -298,6 +299,33 @@ void GeometricMultigrid::apply(const double *in, double *out) {
   cycle(0);
   q = 0;
   coupler::for_each_cell(f.owned, [&](int i, int j, int k) { out[q++] = f.x(i, j, k); });
+}
+
+double GeometricMultigrid::multiply(const double *in, double *out) {
+  Level &f = levels_.front();
+  const Padded &p = f.halo->layout();
+  std::size_t q = 0;
+  coupler::for_each_row(f.owned, [&](int j, int k) {
+    double *row = &operand_(f.owned.lo[0], j, k);
+    for (int i = 0; i < f.owned.extent(0); ++i) row[i] = in[q++];
+  });
+  f.halo->exchange({&operand_}, true);
+  const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
+  const std::ptrdiff_t xx = f.flat[0] ? 0 : 1, xy = f.flat[1] ? 0 : sy, xz = f.flat[2] ? 0 : sz;
+  const double *wx = f.w[0].data(), *wy = f.w[1].data(), *wz = f.w[2].data();
+  const double *x = operand_.data();
+  double dot = 0;
+  q = 0;
+  coupler::for_each_row(f.owned, [&](int j, int k) {
+    const std::ptrdiff_t row = std::ptrdiff_t(p.index(f.owned.lo[0], j, k));
+    for (std::ptrdiff_t o = row; o < row + f.owned.extent(0); ++o, ++q) {
+      const double diag = wx[o] + wx[o + 1] + wy[o] + wy[o + sy] + wz[o] + wz[o + sz];
+      out[q] = diag * x[o] - wx[o] * x[o - xx] - wx[o + 1] * x[o + xx] - wy[o] * x[o - xy] -
+               wy[o + sy] * x[o + xy] - wz[o] * x[o - xz] - wz[o + sz] * x[o + xz];
+      dot += x[o] * out[q];
+    }
+  });
+  return dot;
 }
 
 void GeometricMultigrid::factor_coarsest() {

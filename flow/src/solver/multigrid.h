@@ -59,6 +59,9 @@ class GeometricMultigrid {
   void update();
   // out = one V-cycle applied to in (zero initial guess); both in owned-box storage order.
   void apply(const double *in, double *out);
+  // out = A in, the fine operator the cycle smooths (the pressure solver's matrix), over the
+  // owned cells in owned-box order; returns this rank's part of in . out (CG's p . A p).
+  double multiply(const double *in, double *out);
 
   int levels() const { return int(levels_.size()); }
   int redundant_levels() const {
@@ -114,6 +117,7 @@ class GeometricMultigrid {
   std::vector<int> gather_counts_, gather_displs_;
   std::vector<int> gather_index_;
   std::vector<double> gathered_, solution_, cholesky_;
+  Field operand_;  // multiply()'s input with its halo, in the finest level's layout
 };
 
 }  // namespace bubbly::flow

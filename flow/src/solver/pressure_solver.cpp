@@ -3,7 +3,9 @@
 #include "solver/trilinos.h"
 
 #include <MueLu_CreateTpetraPreconditioner.hpp>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "grid/boundary.h"
@@ -175,7 +177,115 @@ struct PressureSolver::Impl {
   }
   Teuchos::RCP<Belos::SolverManager<SC, Vector, Operator>> solver;
   Teuchos::RCP<Belos::LinearProblem<SC, Vector, Operator>> problem;
+
+  // CG preconditioned by the multigrid on plain arrays (the default solver): the V-cycle's own
+  // operator for A p, the dot products fused into the passes that make their vectors, one
+  // reduction per product. The same iteration as Belos's CG with the projected
+  // preconditioner (z = M r less its mean when the operator is singular) and the same stop,
+  // |r| <= tolerance |r_0|; Belos's vector and matrix passes were a quarter of the solve.
+  bool native = false;
+  MPI_Comm comm = MPI_COMM_NULL;
+  double total = 0;  // cells of the grid
+  double tolerance = 0;
+  int max_iterations = 0;
+  std::vector<double> vx, vb, vr, vz, vp, vq;
+  SolveReport native_cg(const Field &rhs, Field &phi);
 };
+
+SolveReport PressureSolver::Impl::native_cg(const Field &rhs, Field &phi) {
+  const std::size_t n = std::size_t(owned.cells());
+  for (auto *v : {&vx, &vb, &vr, &vz, &vp, &vq}) v->resize(n);
+  std::size_t q = 0;
+  coupler::for_each_cell(owned, [&](int i, int j, int k) {
+    vb[q] = -rhs(i, j, k);
+    vx[q] = phi(i, j, k);
+    ++q;
+  });
+  auto reduce = [&](double *v, int count) {
+    MPI_Allreduce(MPI_IN_PLACE, v, count, MPI_DOUBLE, MPI_SUM, comm);
+  };
+  if (singular) {  // a compatible right side (see solve())
+    double sum = 0;
+    for (double v : vb) sum += v;
+    reduce(&sum, 1);
+    for (double &v : vb) v -= sum / total;
+  }
+  SolveReport rep;
+  auto finish = [&](bool finite) {
+    if (!finite) std::fill(vx.begin(), vx.end(), std::numeric_limits<double>::quiet_NaN());
+    if (singular && finite) {  // without an outlet the pressure level is arbitrary: zero mean
+      double sum = 0;
+      for (double v : vx) sum += v;
+      reduce(&sum, 1);
+      for (double &v : vx) v -= sum / total;
+    }
+    std::size_t c = 0;
+    coupler::for_each_cell(owned, [&](int i, int j, int k) { phi(i, j, k) = vx[c++]; });
+    return rep;
+  };
+  gmg->multiply(vx.data(), vq.data());
+  double rr = 0;
+  for (std::size_t c = 0; c < n; ++c) {
+    vr[c] = vb[c] - vq[c];
+    rr += vr[c] * vr[c];
+  }
+  reduce(&rr, 1);
+  const double r0 = std::sqrt(rr);
+  if (!std::isfinite(r0)) {
+    rep.residual = std::numeric_limits<double>::quiet_NaN();
+    return finish(false);
+  }
+  if (r0 == 0) {
+    rep.converged = true;
+    return finish(true);
+  }
+  // z = M r less its mean (singular), and r . z: one reduction of (sum z, r . z, sum r)
+  auto precondition = [&](double &rz) {
+    gmg->apply(vr.data(), vz.data());
+    double s[3] = {0, 0, 0};
+    for (std::size_t c = 0; c < n; ++c) {
+      s[0] += vz[c];
+      s[1] += vr[c] * vz[c];
+      s[2] += vr[c];
+    }
+    reduce(s, 3);
+    const double mean = singular ? s[0] / total : 0.0;
+    rz = s[1] - mean * s[2];
+    return mean;
+  };
+  double rz = 0;
+  double mean = precondition(rz);
+  for (std::size_t c = 0; c < n; ++c) vp[c] = vz[c] - mean;
+  rep.residual = 1.0;
+  while (rep.iterations < max_iterations) {
+    double pq = gmg->multiply(vp.data(), vq.data());
+    reduce(&pq, 1);
+    const double alpha = rz / pq;
+    rr = 0;
+    for (std::size_t c = 0; c < n; ++c) {
+      vx[c] += alpha * vp[c];
+      vr[c] -= alpha * vq[c];
+      rr += vr[c] * vr[c];
+    }
+    reduce(&rr, 1);
+    ++rep.iterations;
+    rep.residual = std::sqrt(rr) / r0;
+    if (!std::isfinite(rep.residual)) {
+      rep.residual = std::numeric_limits<double>::quiet_NaN();
+      return finish(false);
+    }
+    if (rep.residual <= tolerance) {
+      rep.converged = true;
+      break;
+    }
+    double rz_new = 0;
+    mean = precondition(rz_new);
+    const double beta = rz_new / rz;
+    rz = rz_new;
+    for (std::size_t c = 0; c < n; ++c) vp[c] = (vz[c] - mean) + beta * vp[c];
+  }
+  return finish(true);
+}
 
 PressureSolver::PressureSolver(MPI_Comm comm, HaloExchange &halo, const Boundaries &bc,
                                const std::array<int, 3> &cells,
@@ -244,6 +354,11 @@ PressureSolver::PressureSolver(MPI_Comm comm, HaloExchange &halo, const Boundari
     m.M = MueLu::CreateTpetraPreconditioner(Aop, mp);
     prec = m.M;
   }
+  m.native = preconditioner == "multigrid" && method == "cg";
+  m.comm = comm;
+  m.total = double(total);
+  m.tolerance = tolerance;
+  m.max_iterations = max_iterations;
   m.problem = Teuchos::rcp(new Belos::LinearProblem<SC, Vector, Operator>(m.A, m.x, m.b));
   // Outlet rows only gain diagonal (2 eps_f / h^2 for the face at the outlet), so the matrix
   // stays a symmetric M-matrix with constant-like near null space for smoothed aggregation.
@@ -278,6 +393,7 @@ void PressureSolver::set_face_weights(const std::array<const Field *, 3> &w) {
 
 SolveReport PressureSolver::solve(const Field &rhs, Field &phi) {
   auto &m = *impl_;
+  if (m.native) return m.native_cg(rhs, phi);
   {
     auto bv = m.b->getDataNonConst(0);
     auto xv = m.x->getDataNonConst(0);

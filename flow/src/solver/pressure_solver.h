@@ -1,8 +1,9 @@
 // The pressure Poisson equation of the projection step, -lap(phi) = -rhs on the cell grid with
 // zero normal gradient at walls and inflows and phi = 0 at outlets (singular without any
-// outlet), solved by Belos CG preconditioned with one V-cycle of the geometric multigrid
-// (multigrid.h, the default) or with MueLu smoothed-aggregation AMG (Trilinos Tpetra + Belos +
-// MueLu). With linear_system.cpp the only translation units that see Trilinos headers.
+// outlet), solved by CG preconditioned with one V-cycle of the geometric multigrid (multigrid.h,
+// the default; our own CG loop on plain arrays), or by Belos CG or GMRES with MueLu
+// smoothed-aggregation AMG (Trilinos Tpetra + Belos + MueLu), or Belos GMRES with the
+// multigrid. With linear_system.cpp the only translation units that see Trilinos headers.
 #pragma once
 
 #include <mpi.h>
