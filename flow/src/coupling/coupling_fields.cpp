@@ -49,96 +49,104 @@ void CouplingFields::fill(FlowSolver &s, coupler::CellArray &out) {
       });
     }
   }
-  auto padded_index = [&](int i, int j, int k) {
-    return std::ptrdiff_t(i - pad.lo[0]) + ps[1] * (j - pad.lo[1]) + ps[2] * (k - pad.lo[2]);
+  // d/dx_d at a cell of coordinate m along d: central inside and across periodic boundaries,
+  // one-sided in the first and last cell next to a wall, zero on a single-cell axis; as
+  // (q[o + up] - q[o - down]) / den, the arithmetic of each case (zero: (q - q) / 1)
+  struct Stencil {
+    std::ptrdiff_t up = 0, down = 0;
+    double den = 1.0;
   };
-  // d/dx_d at padded offset o of cell coordinate m along d: central inside and across periodic
-  // boundaries, one-sided in the first and last cell next to a wall, zero on a single-cell axis
   const std::array<bool, 3> per{c_.boundaries.periodic(0), c_.boundaries.periodic(1),
                                 c_.boundaries.periodic(2)};
-  auto derivative = [&](const double *q, int d, int m, std::ptrdiff_t o) {
+  auto stencil = [&](int d, int m, std::ptrdiff_t sd) {
     const std::size_t a = std::size_t(d);
-    if (n[a] == 1) return 0.0;
-    const std::ptrdiff_t sd = ps[a];
-    if (!per[a] && m == 0) return (q[o + sd] - q[o]) / h[a];
-    if (!per[a] && m == n[a] - 1) return (q[o] - q[o - sd]) / h[a];
-    return (q[o + sd] - q[o - sd]) / (2.0 * h[a]);
+    Stencil st;
+    if (n[a] == 1) return st;
+    if (!per[a] && m == 0) {
+      st.up = sd;
+      st.den = h[a];
+    } else if (!per[a] && m == n[a] - 1) {
+      st.down = sd;
+      st.den = h[a];
+    } else {
+      st.up = st.down = sd;
+      st.den = 2.0 * h[a];
+    }
+    return st;
+  };
+  auto diff = [](const double *q, std::ptrdiff_t o, const Stencil &st) {
+    return (q[o + st.up] - q[o - st.down]) / st.den;
   };
   const std::size_t cells = std::size_t(own_.cells());
+  if (out.box != own_) throw std::logic_error("CouplingFields::fill: fields not on the owned box");
   if (previous_velocity_.size() != 3 * cells) previous_velocity_.assign(3 * cells, 0.0);
-  std::vector<double> now(3 * cells);
+  const bool first = !have_previous_;
+  // where each field's components start in `out` (-1: not sent)
+  int at_u = -1, at_grad_p = -1, at_dudt = -1, at_vorticity = -1, at_eps = -1, at_p = -1;
   {
-    std::size_t q = 0;
-    coupler::for_each_cell(own_, [&](int i, int j, int k) {
-      const std::ptrdiff_t o = padded_index(i, j, k);
-      for (std::size_t c = 0; c < 3; ++c) now[3 * q + c] = centre_[c * padded + std::size_t(o)];
-      ++q;
-    });
+    int offset = 0;
+    for (const auto &f : c_.coupling.fields_out) {
+      int *at = f.name == "u"           ? &at_u
+                : f.name == "grad_p"    ? &at_grad_p
+                : f.name == "DuDt"      ? &at_dudt
+                : f.name == "vorticity" ? &at_vorticity
+                : f.name == "eps_l"     ? &at_eps
+                : f.name == "p"         ? &at_p
+                                        : nullptr;
+      if (at) *at = offset;
+      offset += f.components;
+    }
   }
-  if (!have_previous_) previous_velocity_ = now;
+  auto column = [&](int at, int c) { return out.data.data() + std::size_t(at + c) * cells; };
   const double *uc[3] = {&centre_[0], &centre_[padded], &centre_[2 * padded]};
-  Field &p = s.p();
-  int offset = 0;
-  for (const auto &f : c_.coupling.fields_out) {
-    // one loop per field (the name is looked at once, not per cell)
-    auto each = [&](auto &&body) {
-      std::size_t q = 0;
-      coupler::for_each_cell(own_, [&](int i, int j, int k) {
-        body(q, i, j, k, padded_index(i, j, k));
-        ++q;
-      });
-    };
-    if (f.name == "u") {
-      each([&](std::size_t q, int i, int j, int k, std::ptrdiff_t) {
-        for (int c = 0; c < 3; ++c) out.at(offset + c, i, j, k) = now[3 * q + std::size_t(c)];
-      });
-    } else if (f.name == "grad_p") {
-      each([&](std::size_t, int i, int j, int k, std::ptrdiff_t) {
-        const int m[3] = {i, j, k};
-        for (int d = 0; d < 3; ++d) {
-          const std::size_t a = std::size_t(d);
-          const int di = d == 0, dj = d == 1, dk = d == 2;
-          double g = 0.0;
-          if (n[a] == 1)
-            g = 0.0;
-          else if (!per[a] && m[d] == 0)
-            g = (p(i + di, j + dj, k + dk) - p(i, j, k)) / h[a];
-          else if (!per[a] && m[d] == n[a] - 1)
-            g = (p(i, j, k) - p(i - di, j - dj, k - dk)) / h[a];
-          else
-            g = (p(i + di, j + dj, k + dk) - p(i - di, j - dj, k - dk)) / (2.0 * h[a]);
-          out.at(offset + d, i, j, k) = g;
-        }
-      });
-    } else if (f.name == "DuDt") {
-      // du/dt + (u . grad) u at the cell centre
-      each([&](std::size_t q, int i, int j, int k, std::ptrdiff_t o) {
-        const int m[3] = {i, j, k};
+  const Field &p = s.p();
+  const Field &eps = s.eps();
+  const Padded &pl = p.layout();
+  const std::array<std::ptrdiff_t, 3> fs{1, pl.stride(1), pl.stride(2)};
+  // the x stencils of the row (they depend on i only), for the padded velocity and for p
+  const int nx = own_.extent(0);
+  std::vector<Stencil> sx(static_cast<std::size_t>(nx)), px(sx.size());
+  for (int i = 0; i < nx; ++i) {
+    sx[std::size_t(i)] = stencil(0, own_.lo[0] + i, ps[0]);
+    px[std::size_t(i)] = stencil(0, own_.lo[0] + i, fs[0]);
+  }
+  double *prev = previous_velocity_.data();
+  std::size_t q = 0;
+  coupler::for_each_row(own_, [&](int j, int k) {
+    const Stencil sy = stencil(1, j, ps[1]), sz = stencil(2, k, ps[2]);
+    const Stencil py = stencil(1, j, fs[1]), pz = stencil(2, k, fs[2]);
+    const std::ptrdiff_t o0 = std::ptrdiff_t(own_.lo[0] - pad.lo[0]) + ps[1] * (j - pad.lo[1]) +
+                              ps[2] * (k - pad.lo[2]);
+    const std::ptrdiff_t f0 = std::ptrdiff_t(pl.index(own_.lo[0], j, k));
+    for (int i = 0; i < nx; ++i, ++q) {
+      const std::ptrdiff_t o = o0 + i, fo = f0 + i;
+      const Stencil *st[3] = {&sx[std::size_t(i)], &sy, &sz};
+      const double now[3] = {uc[0][o], uc[1][o], uc[2][o]};
+      if (at_u >= 0)
+        for (int c = 0; c < 3; ++c) column(at_u, c)[q] = now[c];
+      if (at_grad_p >= 0) {
+        const Stencil *pt[3] = {&px[std::size_t(i)], &py, &pz};
+        for (int d = 0; d < 3; ++d) column(at_grad_p, d)[q] = diff(p.data(), fo, *pt[d]);
+      }
+      if (at_dudt >= 0) {
+        // du/dt + (u . grad) u at the cell centre
         for (int c = 0; c < 3; ++c) {
           double adv = 0;
-          for (int d = 0; d < 3; ++d)
-            adv += now[3 * q + std::size_t(d)] * derivative(uc[c], d, m[d], o);
-          out.at(offset + c, i, j, k) =
-              (now[3 * q + std::size_t(c)] - previous_velocity_[3 * q + std::size_t(c)]) / dt + adv;
+          for (int d = 0; d < 3; ++d) adv += now[d] * diff(uc[c], o, *st[d]);
+          const double before = first ? now[c] : prev[3 * q + std::size_t(c)];
+          column(at_dudt, c)[q] = (now[c] - before) / dt + adv;
         }
-      });
-    } else if (f.name == "vorticity") {
-      each([&](std::size_t, int i, int j, int k, std::ptrdiff_t o) {
-        out.at(offset + 0, i, j, k) = derivative(uc[2], 1, j, o) - derivative(uc[1], 2, k, o);
-        out.at(offset + 1, i, j, k) = derivative(uc[0], 2, k, o) - derivative(uc[2], 0, i, o);
-        out.at(offset + 2, i, j, k) = derivative(uc[1], 0, i, o) - derivative(uc[0], 1, j, o);
-      });
-    } else if (f.name == "eps_l") {
-      const Field &eps = s.eps();
-      each([&](std::size_t, int i, int j, int k, std::ptrdiff_t) {
-        out.at(offset, i, j, k) = eps(i, j, k);
-      });
-    } else if (f.name == "p") {
-      each([&](std::size_t, int i, int j, int k, std::ptrdiff_t) { out.at(offset, i, j, k) = p(i, j, k); });
+      }
+      if (at_vorticity >= 0) {
+        column(at_vorticity, 0)[q] = diff(uc[2], o, sy) - diff(uc[1], o, sz);
+        column(at_vorticity, 1)[q] = diff(uc[0], o, sz) - diff(uc[2], o, sx[std::size_t(i)]);
+        column(at_vorticity, 2)[q] = diff(uc[1], o, sx[std::size_t(i)]) - diff(uc[0], o, sy);
+      }
+      if (at_eps >= 0) column(at_eps, 0)[q] = eps.data()[fo];
+      if (at_p >= 0) column(at_p, 0)[q] = p.data()[fo];
+      for (int c = 0; c < 3; ++c) prev[3 * q + std::size_t(c)] = now[c];
     }
-    offset += f.components;
-  }
-  previous_velocity_.swap(now);
+  });
   have_previous_ = true;
 }
 
