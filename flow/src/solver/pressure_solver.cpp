@@ -260,6 +260,11 @@ SolveReport PressureSolver::Impl::native_cg(const Field &rhs, Field &phi) {
   while (rep.iterations < max_iterations) {
     double pq = gmg->multiply(vp.data(), vq.data());
     reduce(&pq, 1);
+    if (!std::isfinite(pq)) {
+      rep.residual = std::numeric_limits<double>::quiet_NaN();
+      return finish(false);
+    }
+    if (!(pq > 0)) break;  // no direction left (round-off): x as it is, not converged
     const double alpha = rz / pq;
     rr = 0;
     for (std::size_t c = 0; c < n; ++c) {
