@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <random>
 
 #include "bubbly/coupler/fixed_sum.h"
@@ -17,6 +18,10 @@ Fixed to_fixed_reference(double x) {
   // for the integer it produces and independent of where it runs.
   const double scaled = std::nearbyint(std::ldexp(x, kFixedFractionBits));
   return Fixed(static_cast<SignedFixed>(scaled));
+}
+// the double from_fixed must give, by the library's conversion
+double from_fixed_reference(Fixed f) {
+  return std::ldexp(static_cast<double>(static_cast<SignedFixed>(f)), -kFixedFractionBits);
 }
 }  // namespace
 
@@ -57,9 +62,19 @@ TEST(FixedSum, BitConversionGivesTheLibrarysInteger) {
   // every binade the range holds, both signs, and the rounding cases: exact halves (ties to
   // even, odd and even neighbours), just above and below them, and values that round to 0
   std::mt19937_64 rng(11);
-  std::vector<double> x = {0.0, -0.0, 1.0, -1.0, 0.5, std::ldexp(1.0, -96), std::ldexp(1.0, -97),
-                           std::ldexp(3.0, -97), std::ldexp(5.0, -98), std::ldexp(1.0, -98),
-                           std::ldexp(1.0, -150), 5e-324, std::nextafter(kFixedMaxMagnitude, 0.0)};
+  std::vector<double> x = {0.0,
+                           -0.0,
+                           1.0,
+                           -1.0,
+                           0.5,
+                           std::ldexp(1.0, -96),
+                           std::ldexp(1.0, -97),
+                           std::ldexp(3.0, -97),
+                           std::ldexp(5.0, -98),
+                           std::ldexp(1.0, -98),
+                           std::ldexp(1.0, -150),
+                           5e-324,
+                           std::nextafter(kFixedMaxMagnitude, 0.0)};
   for (int e = -160; e < 30; ++e)
     for (int n = 0; n < 200; ++n) {
       const double m = 1.0 + double(rng() >> 12) * std::ldexp(1.0, -52);  // [1, 2)
@@ -78,4 +93,36 @@ TEST(FixedSum, BitConversionGivesTheLibrarysInteger) {
       ++checked;
     }
   EXPECT_GT(checked, 150000u);
+}
+
+TEST(FixedSum, BackConversionGivesTheLibrarysDouble) {
+  // every bit length of the magnitude, both signs, and the rounding cases above 2^64: the bits
+  // below the 53 kept exactly half (ties to even, odd and even kept parts), just above and
+  // below half, and a half with a far sticky bit
+  std::mt19937_64 rng(13);
+  std::vector<Fixed> f = {0, 1, 2, Fixed(1) << 64, (Fixed(1) << 64) - 1, (Fixed(1) << 126) - 1};
+  for (int bits = 1; bits <= 126; ++bits)
+    for (int n = 0; n < 400; ++n) {
+      Fixed r = (Fixed(rng()) << 64) | Fixed(rng());
+      r &= (Fixed(1) << bits) - 1;
+      r |= Fixed(1) << (bits - 1);
+      f.push_back(r);
+      if (bits > 54) {
+        const int below = bits - 53;  // bits dropped by the rounding
+        const Fixed kept = r >> below << below, half = Fixed(1) << (below - 1);
+        f.push_back(kept | half);                          // a tie
+        f.push_back((kept | half) + 1);                    // just above
+        f.push_back((kept | half) - 1);                    // just below
+        f.push_back((kept + (Fixed(1) << below)) | half);  // a tie, the other parity
+        if (below > 2) f.push_back(kept | half | 1);       // a tie broken by the lowest bit
+      }
+    }
+  std::size_t checked = 0;
+  for (Fixed v : f)
+    for (Fixed s : {v, Fixed(0) - v}) {
+      const double got = from_fixed(s), want = from_fixed_reference(s);
+      EXPECT_EQ(std::memcmp(&got, &want, sizeof got), 0) << want;
+      ++checked;
+    }
+  EXPECT_GT(checked, 200000u);
 }

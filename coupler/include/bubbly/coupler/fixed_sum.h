@@ -38,15 +38,41 @@ inline Fixed to_fixed(double x) {
   } else if (shift > -64) {
     const int r = -shift;
     std::uint64_t q = m >> r;
-    const std::uint64_t rest = m & ((std::uint64_t(1) << r) - 1), half = std::uint64_t(1) << (r - 1);
+    const std::uint64_t rest = m & ((std::uint64_t(1) << r) - 1), half = std::uint64_t(1)
+                                                                         << (r - 1);
     if (rest > half || (rest == half && (q & 1))) ++q;
     magnitude = q;
   }  // else m 2^shift < 2^-11: 0
   return (bits >> 63) ? Fixed(0) - magnitude : magnitude;
 }
 
+// f 2^-96 rounded to nearest, ties to even: the double that
+// ldexp(double(SignedFixed(f)), -96) gives, by the hardware's 64-bit conversion instead of the
+// library's 128-bit one (four per cell and flow step on the flow side). A magnitude above 2^64
+// keeps its top 64 bits with the rest folded into the lowest as a sticky bit, which rounds as
+// the whole would (53 < 63); scaling by a power of two is exact in the range.
 inline double from_fixed(Fixed f) {
-  return std::ldexp(static_cast<double>(static_cast<SignedFixed>(f)), -kFixedFractionBits);
+  // 2^p as a double from its exponent field (p > -1023 here): multiplying by it is exact, and
+  // inline where ldexp is a library call
+  auto power_of_two = [](int p) {
+    const std::uint64_t bits = std::uint64_t(1023 + p) << 52;
+    double d;
+    std::memcpy(&d, &bits, sizeof d);
+    return d;
+  };
+  const bool negative = static_cast<SignedFixed>(f) < 0;
+  const Fixed magnitude = negative ? Fixed(0) - f : f;
+  const std::uint64_t hi = std::uint64_t(magnitude >> 64);
+  double v;
+  if (hi == 0) {
+    v = double(std::uint64_t(magnitude)) * power_of_two(-kFixedFractionBits);
+  } else {
+    const int shift = 64 - __builtin_clzll(hi);  // magnitude >> shift has 64 bits
+    std::uint64_t top = std::uint64_t(magnitude >> shift);
+    if (magnitude & ((Fixed(1) << shift) - 1)) top |= 1;
+    v = double(top) * power_of_two(shift - kFixedFractionBits);
+  }
+  return negative ? -v : v;
 }
 
 }  // namespace bubbly::coupler
