@@ -31,6 +31,7 @@ FlowSolver::FlowSolver(MPI_Comm comm, const std::vector<IndexBox> &boxes, const 
   for (auto &f : force_) f = Field(l, 0.0);
   for (Field *f : {&u_prev_, &v_prev_, &w_prev_}) *f = Field(l, 0.0);
   div_ = Field(l, 0.0);
+  for (Field *f : {&flux_conv_, &flux_stress_, &diff_sum_}) *f = Field(l, 0.0);
   for (auto &f : outlet_state_) f = Field(l, 0.0);
   for (int d = 0; d < 3; ++d)
     for (int side = 0; side < 2; ++side) {
@@ -265,7 +266,12 @@ void FlowSolver::momentum_rhs(Field &ru, Field &rv, Field &rw, const Field &eps_
   const double *ep = eps_level.data();  // projection: the level of u^n, R^n = R(u^n, eps^n)
   const std::array<std::ptrdiff_t, 3> st{L.stride(0), L.stride(1), L.stride(2)};
   std::array<double, 3> inv_h{1 / h[0], 1 / h[1], 1 / h[2]};
-  // the loops below once per convection scheme, the face value inlined in each
+  // the loops below once per convection scheme, the face value inlined in each. Each flux is
+  // computed once, at the low flux face of every face's control volume (and one beyond the
+  // last along d), and differenced after: the high face of one control volume is the low face
+  // of the next, so the fluxes telescope exactly (momentum is conserved to round-off) and cost
+  // half of evaluating both sides
+  double *Fc = flux_conv_.data(), *Fs = flux_stress_.data(), *ds = diff_sum_.data();
   auto faces_with = [&](auto face_value) {
     for (int c = 0; c < 3; ++c) {
       const double *qd = vel[std::size_t(c)]->data();
@@ -277,45 +283,54 @@ void FlowSolver::momentum_rhs(Field &ru, Field &rv, Field &rw, const Field &eps_
       const IndexBox faces = face_box(c);
       coupler::for_each_row(faces, [&](int j, int k) {
         const std::ptrdiff_t row = std::ptrdiff_t(L.index(faces.lo[0], j, k));
-        for (std::ptrdiff_t o = row; o < row + faces.extent(0); ++o) {
-          double conv = 0, diff = 0;
-          for (int d = 0; d < 3; ++d) {
-            if (s_.cells[std::size_t(d)] == 1) continue;  // a 2D case: nothing varies along d
-            const std::ptrdiff_t sd = st[std::size_t(d)];
-            const double *ad = vel[std::size_t(d)]->data();  // the transporting component
-            const double ihd = inv_h[std::size_t(d)];
-            // transport velocity, liquid fraction and stress at the two flux faces of this
-            // face's control volume: cell centres along c, cell edges across it
-            double hi_vel, lo_vel, hi_eps, lo_eps, hi_stress, lo_stress;
+        for (std::ptrdiff_t o = row; o < row + faces.extent(0); ++o) rd[o] = ds[o] = 0.0;
+      });
+      for (int d = 0; d < 3; ++d) {
+        if (s_.cells[std::size_t(d)] == 1) continue;  // a 2D case: nothing varies along d
+        const std::ptrdiff_t sd = st[std::size_t(d)];
+        const double *ad = vel[std::size_t(d)]->data();  // the transporting component
+        const double ihd = inv_h[std::size_t(d)];
+        const double ihc = inv_h[std::size_t(c)];
+        // transport velocity, liquid fraction and stress at the low flux face of the control
+        // volume of face o: a cell centre along c, a cell edge across it (averages of the cells
+        // below the edge first, so that both control volumes beside it see the same bits)
+        IndexBox ext = faces;
+        ext.hi[std::size_t(d)] += 1;
+        coupler::for_each_row(ext, [&](int j, int k) {
+          const std::ptrdiff_t row = std::ptrdiff_t(L.index(ext.lo[0], j, k));
+          for (std::ptrdiff_t o = row; o < row + ext.extent(0); ++o) {
+            double lo_vel, lo_eps, lo_stress;
             if (d == c) {
-              hi_vel = 0.5 * (ad[o] + ad[o + sd]);
               lo_vel = 0.5 * (ad[o - sd] + ad[o]);
-              hi_eps = ep[o];
               lo_eps = ep[o - sd];
-              hi_stress = hi_eps * mu[o] * (2.0 * (qd[o + sd] - qd[o]) * ihd - 2.0 / 3.0 * dv[o]);
               lo_stress =
                   lo_eps * mu[o - sd] * (2.0 * (qd[o] - qd[o - sd]) * ihd - 2.0 / 3.0 * dv[o - sd]);
             } else {
-              const double ihc = inv_h[std::size_t(c)];
-              hi_vel = 0.5 * (ad[o + sd] + ad[o + sd - sc]);
               lo_vel = 0.5 * (ad[o] + ad[o - sc]);
-              hi_eps = 0.25 * (ep[o] + ep[o - sc] + ep[o + sd] + ep[o + sd - sc]);
-              lo_eps = 0.25 * (ep[o] + ep[o - sc] + ep[o - sd] + ep[o - sd - sc]);
-              const double hi_mu = 0.25 * (mu[o] + mu[o - sc] + mu[o + sd] + mu[o + sd - sc]);
-              const double lo_mu = 0.25 * (mu[o] + mu[o - sc] + mu[o - sd] + mu[o - sd - sc]);
-              hi_stress = hi_eps * hi_mu *
-                          ((qd[o + sd] - qd[o]) * ihd + (ad[o + sd] - ad[o + sd - sc]) * ihc);
+              lo_eps = 0.25 * (ep[o - sd] + ep[o - sd - sc] + ep[o] + ep[o - sc]);
+              const double lo_mu = 0.25 * (mu[o - sd] + mu[o - sd - sc] + mu[o] + mu[o - sc]);
               lo_stress =
                   lo_eps * lo_mu * ((qd[o] - qd[o - sd]) * ihd + (ad[o] - ad[o - sc]) * ihc);
             }
-            // the convected value at the faces between q[o], q[o+sd] (hi) and q[o-sd], q[o] (lo)
-            const double q_hi = face_value(hi_vel, qd[o - sd], qd[o], qd[o + sd], qd[o + 2 * sd]);
+            // the convected value at the face between q[o-sd] and q[o]
             const double q_lo = face_value(lo_vel, qd[o - 2 * sd], qd[o - sd], qd[o], qd[o + sd]);
-            conv -= (hi_eps * hi_vel * q_hi - lo_eps * lo_vel * q_lo) * ihd;
-            diff += (hi_stress - lo_stress) * ihd;
+            Fc[o] = lo_eps * lo_vel * q_lo;
+            Fs[o] = lo_stress;
           }
+        });
+        coupler::for_each_row(faces, [&](int j, int k) {
+          const std::ptrdiff_t row = std::ptrdiff_t(L.index(faces.lo[0], j, k));
+          for (std::ptrdiff_t o = row; o < row + faces.extent(0); ++o) {
+            rd[o] -= (Fc[o + sd] - Fc[o]) * ihd;
+            ds[o] += (Fs[o + sd] - Fs[o]) * ihd;
+          }
+        });
+      }
+      coupler::for_each_row(faces, [&](int j, int k) {
+        const std::ptrdiff_t row = std::ptrdiff_t(L.index(faces.lo[0], j, k));
+        for (std::ptrdiff_t o = row; o < row + faces.extent(0); ++o) {
           const double eps_face = 0.5 * (ep[o] + ep[o - sc]);
-          rd[o] = conv + inv_rho * (diff + fd[o]) + eps_face * gc;
+          rd[o] = rd[o] + inv_rho * (ds[o] + fd[o]) + eps_face * gc;
         }
       });
     }

@@ -190,6 +190,9 @@ class FlowSolver {
   Field ru_, rv_, rw_, ru_old_, rv_old_, rw_old_;
   std::array<Field, 3> force_;
   Field u_prev_, v_prev_, w_prev_;     // u^n, for the steady-state measure
+  // momentum_rhs's scratch: the convective and viscous fluxes at the low flux faces along one
+  // axis, and the viscous sum of a component
+  Field flux_conv_, flux_stress_, diff_sum_;
   std::array<Field, 6> outlet_state_;  // u, v, w, ru_old, rv_old, rw_old at high outlet faces
   bool open_ = false;                  // some face is an inflow or an outlet
   std::unique_ptr<PressureSolver> pressure_;

@@ -45,14 +45,7 @@ GeometricMultigrid::GeometricMultigrid(MPI_Comm comm, const std::vector<IndexBox
                                               periodic, 1, carry);
       if (!levels_.back().redundant) {
         l.share = level_boxes[std::size_t(rank)];
-        int displ = 0;
-        for (const auto &b : level_boxes) {
-          l.gather_counts.push_back(int(b.cells()));
-          l.gather_displs.push_back(displ);
-          displ += int(b.cells());
-          coupler::for_each_cell(
-              b, [&](int i, int j, int k) { l.gather_index.push_back(i + n[0] * (j + n[1] * k)); });
-        }
+        l.gather = GatherPlan::over(level_boxes, n, false);
       }
     } else {
       l.owned = level_boxes[std::size_t(rank)];
@@ -86,30 +79,46 @@ GeometricMultigrid::GeometricMultigrid(MPI_Comm comm, const std::vector<IndexBox
   // the coarsest level, gathered in rank order: counts and every entry's global linear index
   // (held whole already: one "rank", this one, with every cell)
   const Level &c = levels_.back();
-  if (c.redundant) level_boxes = {c.owned};
-  int displ = 0;
-  for (const auto &b : level_boxes) {
-    gather_counts_.push_back(int(b.cells()));
-    gather_displs_.push_back(displ);
-    displ += int(b.cells());
-    coupler::for_each_cell(b, [&](int i, int j, int k) {
-      gather_index_.push_back(i + c.cells[0] * (j + c.cells[1] * k));
-    });
-  }
+  coarsest_gather_ = c.redundant ? GatherPlan::over({c.owned}, c.cells, true)
+                                 : GatherPlan::over(level_boxes, c.cells, false);
 }
 
 GeometricMultigrid::~GeometricMultigrid() = default;
 
-void GeometricMultigrid::gather_share(const Level &l, const std::vector<double> &mine, int per_cell,
-                                      std::vector<double> &all) const {
-  std::vector<int> counts(l.gather_counts), displs(l.gather_displs);
-  for (std::size_t q = 0; q < counts.size(); ++q) {
-    counts[q] *= per_cell;
-    displs[q] *= per_cell;
+GeometricMultigrid::GatherPlan GeometricMultigrid::GatherPlan::over(
+    const std::vector<IndexBox> &boxes, const std::array<int, 3> &cells, bool local) {
+  GatherPlan g;
+  g.local = local;
+  int displ = 0;
+  for (const auto &b : boxes) {
+    g.counts.push_back(int(b.cells()));
+    g.displs.push_back(displ);
+    displ += int(b.cells());
+    coupler::for_each_cell(
+        b, [&](int i, int j, int k) { g.index.push_back(i + cells[0] * (j + cells[1] * k)); });
   }
-  all.resize(std::size_t(per_cell) * l.gather_index.size());
-  MPI_Allgatherv(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), counts.data(),
-                 displs.data(), MPI_DOUBLE, comm_);
+  return g;
+}
+
+void GeometricMultigrid::GatherPlan::gather(MPI_Comm comm, const std::vector<double> &mine,
+                                            int per_cell, std::vector<double> &all) const {
+  all.resize(std::size_t(per_cell) * index.size());
+  if (local) {
+    std::copy(mine.begin(), mine.end(), all.begin());
+    return;
+  }
+  if (per_cell == 1) {
+    MPI_Allgatherv(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), counts.data(),
+                   displs.data(), MPI_DOUBLE, comm);
+    return;
+  }
+  std::vector<int> c(counts), d(displs);  // (the set-up's gathers of weights only)
+  for (std::size_t q = 0; q < c.size(); ++q) {
+    c[q] *= per_cell;
+    d[q] *= per_cell;
+  }
+  MPI_Allgatherv(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), c.data(), d.data(),
+                 MPI_DOUBLE, comm);
 }
 
 double GeometricMultigrid::centre_distance(const Level &l, int d, int face) const {
@@ -168,7 +177,7 @@ void GeometricMultigrid::update() {
                                : sum * centre_distance(l, d, lo[dd]) / centre_distance(c, d, C[dd]);
       });
     }
-    if (c.gathers()) {
+    if (!c.gather.empty()) {
       // every share's low faces, and the face beyond a high wall where the share reaches it
       std::vector<double> mine, all;
       coupler::for_each_cell(c.share, [&](int I, int J, int K) {
@@ -180,9 +189,9 @@ void GeometricMultigrid::update() {
           mine.push_back(wall ? c.w[dd](I + (d == 0), J + (d == 1), K + (d == 2)) : 0.0);
         }
       });
-      gather_share(c, mine, 6, all);
-      for (std::size_t e = 0; e < c.gather_index.size(); ++e) {
-        const int g = c.gather_index[e];
+      c.gather.gather(comm_, mine, 6, all);
+      for (std::size_t e = 0; e < c.gather.index.size(); ++e) {
+        const int g = c.gather.index[e];
         const std::array<int, 3> C{g % c.cells[0], (g / c.cells[0]) % c.cells[1],
                                    g / (c.cells[0] * c.cells[1])};
         for (int d = 0; d < 3; ++d) {
@@ -254,15 +263,15 @@ void GeometricMultigrid::restrict_to(Level &fine, Level &coarse) {
         for (int i = lo[0]; i < hi[0]; ++i) sum += fine.r(i, j, k);
     coarse.b(I, J, K) = sum;
   });
-  if (coarse.gathers()) {
-    std::vector<double> mine, all;
-    mine.reserve(std::size_t(coarse.share.cells()));
+  if (!coarse.gather.empty()) {
+    std::vector<double> &mine = coarse.mine, &all = coarse.all;
+    mine.clear();
     coupler::for_each_cell(coarse.share,
                            [&](int I, int J, int K) { mine.push_back(coarse.b(I, J, K)); });
-    gather_share(coarse, mine, 1, all);
+    coarse.gather.gather(comm_, mine, 1, all);
     const std::array<int, 3> m = coarse.cells;
-    for (std::size_t e = 0; e < coarse.gather_index.size(); ++e) {
-      const int g = coarse.gather_index[e];
+    for (std::size_t e = 0; e < coarse.gather.index.size(); ++e) {
+      const int g = coarse.gather.index[e];
       coarse.b(g % m[0], (g / m[0]) % m[1], g / (m[0] * m[1])) = all[e];
     }
   }
@@ -341,23 +350,14 @@ void GeometricMultigrid::factor_coarsest() {
       mine.push_back(c.w[d].data()[o + st[d]]);
     }
   });
-  std::vector<int> counts(gather_counts_), displs(gather_displs_);
-  for (std::size_t q = 0; q < counts.size(); ++q) {
-    counts[q] *= 6;
-    displs[q] *= 6;
-  }
-  const std::size_t n = gather_index_.size();
-  std::vector<double> all(6 * n);
-  if (c.redundant)
-    all = mine;
-  else
-    MPI_Allgatherv(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), counts.data(),
-                   displs.data(), MPI_DOUBLE, comm_);
+  const std::size_t n = coarsest_gather_.index.size();
+  std::vector<double> all;
+  coarsest_gather_.gather(comm_, mine, 6, all);
   std::vector<double> &a = cholesky_;
   a.assign(n * n, 0.0);
   const std::array<int, 3> m = c.cells;
   for (std::size_t e = 0; e < n; ++e) {
-    const int g = gather_index_[e];
+    const int g = coarsest_gather_.index[e];
     const std::array<int, 3> at{g % m[0], (g / m[0]) % m[1], g / (m[0] * m[1])};
     for (std::size_t d = 0; d < 3; ++d)
       for (int side = 0; side < 2; ++side) {
@@ -400,17 +400,13 @@ void GeometricMultigrid::factor_coarsest() {
 
 void GeometricMultigrid::solve_coarsest() {
   Level &c = levels_.back();
-  std::vector<double> mine;
-  mine.reserve(std::size_t(c.owned.cells()));
+  std::vector<double> &mine = coarsest_mine_;
+  mine.clear();
   coupler::for_each_cell(c.owned, [&](int i, int j, int k) { mine.push_back(c.b(i, j, k)); });
-  if (c.redundant)
-    gathered_ = mine;
-  else
-    MPI_Allgatherv(mine.data(), int(mine.size()), MPI_DOUBLE, gathered_.data(),
-                   gather_counts_.data(), gather_displs_.data(), MPI_DOUBLE, comm_);
+  coarsest_gather_.gather(comm_, mine, 1, gathered_);
   const std::size_t n = gathered_.size();
   std::vector<double> &y = solution_;
-  for (std::size_t e = 0; e < n; ++e) y[std::size_t(gather_index_[e])] = gathered_[e];
+  for (std::size_t e = 0; e < n; ++e) y[std::size_t(coarsest_gather_.index[e])] = gathered_[e];
   const std::vector<double> &a = cholesky_;
   for (std::size_t i = 0; i < n; ++i) {  // L y = b
     double s = y[i];

@@ -71,6 +71,20 @@ class GeometricMultigrid {
   std::array<int, 3> coarsest_cells() const { return levels_.back().cells; }
 
  private:
+  // every rank's cells of a level (their boxes, in rank order) gathered on every rank: counts and
+  // displacements per rank and each gathered cell's global linear index; `local` when one rank
+  // holds them all (a level held whole), so that the gather is a copy
+  struct GatherPlan {
+    std::vector<int> counts, displs, index;
+    bool local = false;
+    static GatherPlan over(const std::vector<IndexBox> &boxes, const std::array<int, 3> &cells,
+                           bool local);
+    bool empty() const { return counts.empty(); }
+    // `per_cell` values of each of this rank's cells (in for_each_cell order) into `all`, in
+    // gather order
+    void gather(MPI_Comm comm, const std::vector<double> &mine, int per_cell,
+                std::vector<double> &all) const;
+  };
   struct Level {
     std::array<int, 3> cells{};
     std::array<int, 3> ratio{1, 1, 1};         // to the next coarser level
@@ -85,17 +99,12 @@ class GeometricMultigrid {
     // held whole by every rank (owned is the whole grid, halo is this rank's alone)
     bool redundant = false;
     // the cells whose weights and right side this rank restricts from the finer level: owned,
-    // or at the first redundant level its part of the distributed partition, which the
-    // gather below then gives to every rank (counts and displacements per rank, and each
-    // gathered cell's global linear index)
+    // or at the first redundant level its part of the distributed partition, which `gather`
+    // then gives to every rank
     IndexBox share;
-    std::vector<int> gather_counts, gather_displs, gather_index;
-    bool gathers() const { return !gather_counts.empty(); }
+    GatherPlan gather;
+    std::vector<double> mine, all;  // the restriction's gather, kept between V-cycles
   };
-  // every rank's share of a first redundant level into the whole level: `per_cell` values of
-  // each share cell (in for_each_cell order) into `all`, in gather order
-  void gather_share(const Level &l, const std::vector<double> &mine, int per_cell,
-                    std::vector<double> &all) const;
   // distance between the centres of the cells on both sides of face `face` along d (of the
   // cell and the boundary at a non-periodic end), in fine cells
   double centre_distance(const Level &l, int d, int face) const;
@@ -112,11 +121,10 @@ class GeometricMultigrid {
   bool singular_ = true;
   int sweeps_ = 1;
   std::vector<Level> levels_;
-  // coarsest level: every rank's owned cells in gather order, their global linear index, and
-  // the dense Cholesky factor (row-major lower triangle) of its matrix
-  std::vector<int> gather_counts_, gather_displs_;
-  std::vector<int> gather_index_;
-  std::vector<double> gathered_, solution_, cholesky_;
+  // coarsest level: every rank's owned cells in gather order, and the dense Cholesky factor
+  // (row-major lower triangle) of its matrix
+  GatherPlan coarsest_gather_;
+  std::vector<double> coarsest_mine_, gathered_, solution_, cholesky_;
   Field operand_;  // multiply()'s input with its halo, in the finest level's layout
 };
 
