@@ -291,7 +291,7 @@ void FixDSMCBubble::build_scopes() {
     // (a Verlet list: scope_of marks the partners within Rs as it measures them)
     pair_->scope_of(i, candidates_, list_radius > rs ? rs : -1.0);
     if (candidates_.empty()) continue;
-    Scope sc{i, int(scope_partners_.size()), 0, 1, 0, 0, 0, 0, 0, 0};
+    Scope sc{i, int(scope_partners_.size()), 0, 1, 0, 0, 0, 0, 0, 0, -1, 0};
     // V_s, less the parts beyond non-periodic box faces
     const double vs = scope_volume(x[i], radius[i]);
     // scope fraction and Sauter mean diameter <d^3>/<d^2> (of i and its scope within Rs)
@@ -323,6 +323,8 @@ void FixDSMCBubble::build_scopes() {
     // the weight depends on the partner only through its radius: computed again only when the
     // radius differs from the last partner's (once per scope when all bubbles are one size)
     double last_radius = -1, last_weight = 0;
+    const std::size_t first_weight = scope_weights_.size();
+    bool uniform = true;
     for (int k = sc.begin; k < sc.end; ++k) {
       const int j = scope_partners_[std::size_t(k)];
       if (radius[j] != last_radius) {
@@ -330,7 +332,9 @@ void FixDSMCBubble::build_scopes() {
         const double dij = radius[i] + radius[j];
         const double gij =
             bubbly::dsmc::g0_santos(g_mono, phi, 2.0 * radius[i], 2.0 * radius[j], sauter);
-        last_weight = M_PI * dij * dij * gij / vs;
+        const double w = M_PI * dij * dij * gij / vs;
+        uniform = uniform && (k == sc.begin || w == last_weight);
+        last_weight = w;
       }
       scope_weights_.push_back(last_weight);
       sc.weight_max = std::max(sc.weight_max, last_weight);
@@ -339,6 +343,11 @@ void FixDSMCBubble::build_scopes() {
         continue;
       sc.weight += last_weight;
     }
+    // one weight for all (then weight_max): the next scope writes over this one's
+    if (uniform)
+      scope_weights_.resize(first_weight);
+    else
+      sc.weights = int(first_weight);
     scopes_.push_back(sc);
   }
 }
@@ -375,6 +384,7 @@ int FixDSMCBubble::count_substeps() {
   for (auto &sc : scopes_) {
     const int i = sc.i;
     const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    sc.speed = speed;
     const double n_reach = std::ceil((speed + vmax_all) * dt * reach);
     // the seed's acceptance, c N_V / (2 V_s) w_j |g| dt over a Verlet list of N_V partners, is
     // at most the bound propose() tests first: enough sub-steps that it stays below 1, so that
@@ -392,7 +402,7 @@ int FixDSMCBubble::count_substeps() {
     double s1[3] = {0, 0, 0}, s2 = 0, weight = sc.weight;
     if (reach > 0) weight = 0;  // the seed's model: the partners within Rs now
     for (int k = sc.begin; k < sc.end; ++k) {
-      double w = scope_weights_[std::size_t(k)];
+      double w = sc.weight_of(scope_weights_, k);
       const int j = scope_partners_[std::size_t(k)];
       if (reach > 0) {
         // a partner beyond Rs adds nothing: its weight taken as zero rather than skipped, so
@@ -481,97 +491,143 @@ void FixDSMCBubble::propose(int round, int rounds) {
   const double back = time_left(round, rounds);
   const double factor = acceptance_factor();
   const double rs2 = pair_->scope() * pair_->scope();
-  for (std::size_t s = 0; s < scopes_.size(); ++s) {
-    const auto &sc = scopes_[s];
-    // bubble i spreads its n_i sub-steps evenly over the rounds of this step
-    if (round * sc.substeps / rounds == (round + 1) * sc.substeps / rounds) continue;
-    const int i = sc.i;
-    const int nscope = sc.end - sc.begin;
-    // counter-based draws keyed on (seed, bubble id), counted by step and round
-    const r123::Philox4x32::key_type key = {{seed_, uint32_t(tag[i])}};
-    const uint32_t lo = uint32_t(step), hi = uint32_t(uint64_t(step) >> 32);
-    const auto r = rng({{lo, hi, uint32_t(2 * round), 0}}, key);
-    // P_ij = N_s / V_s (pi d_ij^2 / 2) |g| g_ij dt_i with g_ij of Ma-Ahmadi (eq. 10) for one
-    // size and Santos et al. (eq. 11) across sizes, folded into the partner's weight; the
-    // acceptance is c P_ij, c the model's factor (acceptance_factor). Compared squared, so that
-    // the root is taken only for a collision. Most draws are rejected by the bound
-    // |g| <= |v_i| + max |v_j| before the partner is looked at; the bound never rejects a draw
-    // the exact test would accept, nor hides a new largest acceptance
-    const double pfactor = 0.5 * double(nscope) * sc.dt_sub;
-    const double u = u01(r.v[1]);
-    const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
-    const double bound = factor * pfactor * sc.weight_max * (speed + fastest_) * (1 + 1e-12);
-    bool accepted = false;
-    int j = -1;
-    double g[3] = {0, 0, 0}, g2 = 0, nc[3] = {0, 0, 0};
-    if (u < bound || bound * bound > max_probability2_) {
-      const std::size_t pick = std::size_t(sc.begin + int(u01(r.v[0]) * double(nscope)));
-      j = scope_partners_[pick];
-      for (int d = 0; d < 3; ++d) g[d] = v[i][d] - v[j][d];
-      g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-      const double pscale = factor * pfactor * scope_weights_[pick];
-      if (!uses_positions()) {
-        const double p2 = pscale * pscale * g2;
-        max_probability2_ = std::max(max_probability2_, p2);
-        accepted = g2 > 0 && u * u < p2;
-      } else {
-        // Algorithm 3.1 line 11: only a pair that approaches, (v_i - v_j).(r_i - r_j) < 0,
-        // collides, along its line of centres n (from i to j) at the end of this round
-        // (a partner of the Verlet list beyond Rs now is not in the scope: refused)
-        for (int d = 0; d < 3; ++d) nc[d] = x[j][d] - x[i][d] + g[d] * back;
-        const double gn = g[0] * nc[0] + g[1] * nc[1] + g[2] * nc[2];  // |r| (g.n)
-        const double r2 = nc[0] * nc[0] + nc[1] * nc[1] + nc[2] * nc[2];
-        const double p2 = pscale * pscale * g2;
-        if (gn > 0 && r2 < rs2) max_probability2_ = std::max(max_probability2_, p2);
-        accepted = gn > 0 && r2 < rs2 && u * u < p2;
-        if (accepted) {
-          const double len = std::sqrt(r2);
-          for (double &c : nc) c /= len;
-        }
+  const uint32_t lo = uint32_t(step), hi = uint32_t(uint64_t(step) >> 32);
+  // LAMMPS's per-atom arrays are contiguous: a partner's velocity and position without
+  // reading its row pointer first (one dependent load fewer on the draws that reach it)
+  double *const v0 = atom->nmax > 0 ? v[0] : nullptr, *const x0 = atom->nmax > 0 ? x[0] : nullptr;
+  // The scopes in blocks: the draws and bounds of a block first, the partners the bound lets
+  // through fetched ahead, then each scope in order as if alone. The partner is a random one of
+  // ~10^2 in a list far larger than the caches, and waiting for it was a third of the time;
+  // a block has several of these loads in flight. The staged pick is made whenever the bound
+  // passes with the largest acceptance of the block's start, a superset of those the exact test
+  // in order reaches (that largest value only grows): the same proposals, in the same order.
+  constexpr std::size_t kBlock = 16;
+  struct Staged {
+    r123::Philox4x32::ctr_type r;
+    double u, bound, pfactor;
+    std::size_t pick;  // SIZE_MAX: no partner read
+  };
+  Staged staged[kBlock];
+  std::size_t staged_scope[kBlock];
+  for (std::size_t s0 = 0; s0 < scopes_.size(); s0 += kBlock) {
+    const std::size_t s1 = std::min(scopes_.size(), s0 + kBlock);
+    std::size_t m = 0;
+    for (std::size_t s = s0; s < s1; ++s) {
+      const auto &sc = scopes_[s];
+      // bubble i spreads its n_i sub-steps evenly over the rounds of this step
+      if (round * sc.substeps / rounds == (round + 1) * sc.substeps / rounds) continue;
+      const int i = sc.i;
+      const int nscope = sc.end - sc.begin;
+      // counter-based draws keyed on (seed, bubble id), counted by step and round
+      const r123::Philox4x32::key_type key = {{seed_, uint32_t(tag[i])}};
+      Staged &st = staged[m];
+      staged_scope[m++] = s;
+      st.r = rng({{lo, hi, uint32_t(2 * round), 0}}, key);
+      // P_ij = N_s / V_s (pi d_ij^2 / 2) |g| g_ij dt_i with g_ij of Ma-Ahmadi (eq. 10) for one
+      // size and Santos et al. (eq. 11) across sizes, folded into the partner's weight; the
+      // acceptance is c P_ij, c the model's factor (acceptance_factor). Compared squared, so
+      // that the root is taken only for a collision. Most draws are rejected by the bound
+      // |g| <= |v_i| + max |v_j| before the partner is looked at; the bound never rejects a
+      // draw the exact test would accept, nor hides a new largest acceptance
+      st.pfactor = 0.5 * double(nscope) * sc.dt_sub;
+      st.u = u01(st.r.v[1]);
+      // (|v_i| as count_substeps found it, until a round's collisions change it)
+      const double speed =
+          round == 0 ? sc.speed
+                     : std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+      st.bound = factor * st.pfactor * sc.weight_max * (speed + fastest_) * (1 + 1e-12);
+      st.pick = SIZE_MAX;
+      if (st.u < st.bound || st.bound * st.bound > max_probability2_) {
+        st.pick = std::size_t(sc.begin + int(u01(st.r.v[0]) * double(nscope)));
+        __builtin_prefetch(&scope_partners_[st.pick]);
       }
     }
-    if (!accepted) {
-      // Algorithm 3.1 lines 13-14: the nearest neighbour, if it overlaps and approaches, along
-      // the line of centres; through the same conflict resolution as the random partners
-      if (nearest_.empty() || nearest_[s] < 0) continue;
-      const int jn = scope_partners_[std::size_t(nearest_[s])];
-      double nn[3];
-      for (int d = 0; d < 3; ++d) nn[d] = x[jn][d] - x[i][d] + (v[i][d] - v[jn][d]) * back;
-      // (still overlapping at the end of this round: earlier rounds may have moved them)
-      const double len = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
-      if (!(len > 0) || len >= atom->radius[i] + atom->radius[jn]) continue;
-      for (double &c : nn) c /= len;
-      const double gn = (v[i][0] - v[jn][0]) * nn[0] + (v[i][1] - v[jn][1]) * nn[1] +
-                        (v[i][2] - v[jn][2]) * nn[2];
-      if (gn <= 0) continue;
+    for (std::size_t q = 0; q < m; ++q)
+      if (staged[q].pick != SIZE_MAX) {
+        const auto j = std::size_t(scope_partners_[staged[q].pick]);
+        __builtin_prefetch(v0 + 3 * j);
+        if (uses_positions()) __builtin_prefetch(x0 + 3 * j);
+      }
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::size_t s = staged_scope[q];
+      const Staged &st = staged[q];
+      const auto &sc = scopes_[s];
+      const int i = sc.i;
+      const r123::Philox4x32::key_type key = {{seed_, uint32_t(tag[i])}};
+      const auto &r = st.r;
+      const double pfactor = st.pfactor, u = st.u, bound = st.bound;
+      bool accepted = false;
+      int j = -1;
+      double g[3] = {0, 0, 0}, g2 = 0, nc[3] = {0, 0, 0};
+      if (u < bound || bound * bound > max_probability2_) {
+        const std::size_t pick = st.pick;
+        j = scope_partners_[pick];
+        for (int d = 0; d < 3; ++d) g[d] = v[i][d] - v[j][d];
+        g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+        const double pscale = factor * pfactor * sc.weight_of(scope_weights_, int(pick));
+        if (!uses_positions()) {
+          const double p2 = pscale * pscale * g2;
+          max_probability2_ = std::max(max_probability2_, p2);
+          accepted = g2 > 0 && u * u < p2;
+        } else {
+          // Algorithm 3.1 line 11: only a pair that approaches, (v_i - v_j).(r_i - r_j) < 0,
+          // collides, along its line of centres n (from i to j) at the end of this round
+          // (a partner of the Verlet list beyond Rs now is not in the scope: refused)
+          for (int d = 0; d < 3; ++d) nc[d] = x[j][d] - x[i][d] + g[d] * back;
+          const double gn = g[0] * nc[0] + g[1] * nc[1] + g[2] * nc[2];  // |r| (g.n)
+          const double r2 = nc[0] * nc[0] + nc[1] * nc[1] + nc[2] * nc[2];
+          const double p2 = pscale * pscale * g2;
+          if (gn > 0 && r2 < rs2) max_probability2_ = std::max(max_probability2_, p2);
+          accepted = gn > 0 && r2 < rs2 && u * u < p2;
+          if (accepted) {
+            const double len = std::sqrt(r2);
+            for (double &c : nc) c /= len;
+          }
+        }
+      }
+      if (!accepted) {
+        // Algorithm 3.1 lines 13-14: the nearest neighbour, if it overlaps and approaches, along
+        // the line of centres; through the same conflict resolution as the random partners
+        if (nearest_.empty() || nearest_[s] < 0) continue;
+        const int jn = scope_partners_[std::size_t(nearest_[s])];
+        double nn[3];
+        for (int d = 0; d < 3; ++d) nn[d] = x[jn][d] - x[i][d] + (v[i][d] - v[jn][d]) * back;
+        // (still overlapping at the end of this round: earlier rounds may have moved them)
+        const double len = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+        if (!(len > 0) || len >= atom->radius[i] + atom->radius[jn]) continue;
+        for (double &c : nn) c /= len;
+        const double gn = (v[i][0] - v[jn][0]) * nn[0] + (v[i][1] - v[jn][1]) * nn[1] +
+                          (v[i][2] - v[jn][2]) * nn[2];
+        if (gn <= 0) continue;
+        const auto r2 = rng({{lo, hi, uint32_t(2 * round + 1), 0}}, key);
+        const double prio = double(r2.v[0] >> 1) * 4194304.0 + double(uint64_t(tag[i]) & 4194303u);
+        proposals_.push_back(Proposal{i, jn, prio, {nn[0], nn[1], nn[2]}, true});
+        continue;
+      }
       const auto r2 = rng({{lo, hi, uint32_t(2 * round + 1), 0}}, key);
+      // priority: 31 random bits above the low 22 bits of the id, exact in a double, so equal
+      // priorities need equal draws and ids equal modulo 2^22
       const double prio = double(r2.v[0] >> 1) * 4194304.0 + double(uint64_t(tag[i]) & 4194303u);
-      proposals_.push_back(Proposal{i, jn, prio, {nn[0], nn[1], nn[2]}, true});
-      continue;
+      Proposal prop{i, j, prio, {nc[0], nc[1], nc[2]}, false};
+      if (!uses_positions()) {
+        // the collision normal: for hard spheres, cos(n, g) has density 2 mu on (0, 1]
+        const double gm = std::sqrt(g2);
+        const double mu = std::sqrt(u01(r.v[2])), sn = std::sqrt(std::max(0.0, 1.0 - mu * mu));
+        const double az = 2.0 * M_PI * u01(r.v[3]);
+        const double gh[3] = {g[0] / gm, g[1] / gm, g[2] / gm};
+        double a[3] = {0, 0, 0};
+        a[std::fabs(gh[0]) < 0.9 ? 0 : 1] = 1.0;
+        double e1[3] = {a[1] * gh[2] - a[2] * gh[1], a[2] * gh[0] - a[0] * gh[2],
+                        a[0] * gh[1] - a[1] * gh[0]};
+        const double e1n = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+        for (double &c : e1) c /= e1n;
+        const double e2[3] = {gh[1] * e1[2] - gh[2] * e1[1], gh[2] * e1[0] - gh[0] * e1[2],
+                              gh[0] * e1[1] - gh[1] * e1[0]};
+        for (int d = 0; d < 3; ++d)
+          prop.n[d] = mu * gh[d] + sn * (std::cos(az) * e1[d] + std::sin(az) * e2[d]);
+      }
+      proposals_.push_back(prop);
     }
-    const auto r2 = rng({{lo, hi, uint32_t(2 * round + 1), 0}}, key);
-    // priority: 31 random bits above the low 22 bits of the id, exact in a double, so equal
-    // priorities need equal draws and ids equal modulo 2^22
-    const double prio = double(r2.v[0] >> 1) * 4194304.0 + double(uint64_t(tag[i]) & 4194303u);
-    Proposal prop{i, j, prio, {nc[0], nc[1], nc[2]}, false};
-    if (!uses_positions()) {
-      // the collision normal: for hard spheres, cos(n, g) has density 2 mu on (0, 1]
-      const double gm = std::sqrt(g2);
-      const double mu = std::sqrt(u01(r.v[2])), sn = std::sqrt(std::max(0.0, 1.0 - mu * mu));
-      const double az = 2.0 * M_PI * u01(r.v[3]);
-      const double gh[3] = {g[0] / gm, g[1] / gm, g[2] / gm};
-      double a[3] = {0, 0, 0};
-      a[std::fabs(gh[0]) < 0.9 ? 0 : 1] = 1.0;
-      double e1[3] = {a[1] * gh[2] - a[2] * gh[1], a[2] * gh[0] - a[0] * gh[2],
-                      a[0] * gh[1] - a[1] * gh[0]};
-      const double e1n = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-      for (double &c : e1) c /= e1n;
-      const double e2[3] = {gh[1] * e1[2] - gh[2] * e1[1], gh[2] * e1[0] - gh[0] * e1[2],
-                            gh[0] * e1[1] - gh[1] * e1[0]};
-      for (int d = 0; d < 3; ++d)
-        prop.n[d] = mu * gh[d] + sn * (std::cos(az) * e1[d] + std::sin(az) * e2[d]);
-    }
-    proposals_.push_back(prop);
   }
 }
 

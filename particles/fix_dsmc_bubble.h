@@ -106,6 +106,13 @@ class FixDSMCBubble : public Fix {
     double weight;             // sum of the weights pi d_ij^2 g_ij / V_s of the partners within Rs
     double weight_max;         // the largest of them
     double dt_sub;             // dt / n_i
+    // where the partners' weights start in scope_weights_, or -1 when all partners have one
+    // weight (bubbles of one size), which is then weight_max: a monodisperse scope stores none
+    int weights;
+    double speed;  // |v_i| at count_substeps, for the first round's acceptance bound
+    double weight_of(const std::vector<double> &w, int k) const {
+      return weights < 0 ? weight_max : w[std::size_t(weights + k - begin)];
+    }
   };
   std::vector<Scope> scopes_;
   bigint scopes_step_ = -1;  // last step the scopes were used (-1: never built)
@@ -114,7 +121,7 @@ class FixDSMCBubble : public Fix {
   // rebuild: the only ones that can overlap i before the next one (each bubble moves less than
   // half the skin), so the nearest-neighbour search reads these instead of the whole scope
   std::vector<int> near_;
-  std::vector<double> scope_weights_;  // pi d_ij^2 g_ij / V_s of each partner
+  std::vector<double> scope_weights_;  // pi d_ij^2 g_ij / V_s of each partner (Scope::weights)
   std::vector<uint64_t> candidates_;   // id << 32 | local index, in id order
   void build_scopes();
   int count_substeps();  // returns the largest n_i of this rank
