@@ -10,7 +10,9 @@
 #   env: FDT (default 0.1), MEASURE (default 2), PHIS (default "0.1 0.3"), SKIN (the Verlet
 #   shell in diameters, default 1); DTB=5e-5 runs DSMC at that bubble step (the seed's Table 6)
 #   for STEPS steps (default 500) instead of f dt = FDT over MEASURE collision times; PLUGIN=path
-#   runs another bubblyplugin.so (an earlier build, for a comparison in one sitting)
+#   runs another bubblyplugin.so (an earlier build, for a comparison in one sitting); REPEAT=n
+#   runs each simulation n times and keeps the fastest (default 1; on a shared machine the
+#   fastest of a few is the figure least disturbed by the other load)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/build.sh" >/dev/null 2>&1
@@ -23,6 +25,7 @@ measure="${MEASURE:-2}"
 phis="${PHIS:-0.1 0.3}"
 skin="${SKIN:-1}"
 dtb="${DTB:-0}"
+repeat="${REPEAT:-1}"
 lmp="$(cat "$root/build/lammps-executable")"
 plugin="${PLUGIN:-$root/build/bubblyplugin.so}"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
@@ -31,9 +34,9 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 N=$((n * n * n))
 if [ "$dtb" != 0 ]; then
-  echo "bench/dsmc.sh: $N bubbles, DSMC bubble step $dtb s for ${STEPS:-500} steps, skin $skin d; soft spheres over $measure collision times; $(nproc) cores"
+  echo "bench/dsmc.sh: $N bubbles, DSMC bubble step $dtb s for ${STEPS:-500} steps, skin $skin d; soft spheres over $measure collision times; fastest of $repeat; $(nproc) cores"
 else
-  echo "bench/dsmc.sh: $N bubbles, f dt = $fdt for DSMC, skin $skin d, $measure collision times measured; $(nproc) cores"
+  echo "bench/dsmc.sh: $N bubbles, f dt = $fdt for DSMC, skin $skin d, $measure collision times measured; fastest of $repeat; $(nproc) cores"
 fi
 printf "%-5s %5s | %9s %7s %10s %10s | %9s %7s %10s %10s | %8s\n" phi ranks "DSMC dt" "f/fE" "us/b/step" "sim s/s" \
   "soft dt" "f/fE" "us/p/step" "sim s/s" "speed-up"
@@ -41,13 +44,25 @@ for phi in $phis; do
   for p in "${ranks[@]}"; do
     steps=$(python3 -c "import math; print(max(10, int(math.ceil($measure / $fdt))))")
     [ "$dtb" = 0 ] || steps="${STEPS:-500}"
-    out=$(mpirun --oversubscribe -np "$p" "$lmp" -in "$root/cases/kinetic-box/in.kinetic-box" -log none \
+    best() {  # the output of the fastest of $repeat runs of "$@" (by its last loop time)
+      local out wall best_out="" best_wall=""
+      for _ in $(seq "$repeat"); do
+        out=$("$@")
+        wall=$(echo "$out" | awk '/^Loop time of/ {w=$4} END {print w}')
+        if [ -z "$best_wall" ] || python3 -c "import sys; sys.exit(not $wall < $best_wall)"; then
+          best_out="$out"
+          best_wall="$wall"
+        fi
+      done
+      echo "$best_out"
+    }
+    out=$(best mpirun --oversubscribe -np "$p" "$lmp" -in "$root/cases/kinetic-box/in.kinetic-box" -log none \
       -var plugin "$plugin" -var N "$N" -var phi "$phi" -var fdt "$fdt" -var steps "$steps" \
       -var skin "$skin" -var dtb "$dtb")
     read -r d_wall d_steps d_atoms < <(echo "$out" | awk '/^Loop time of/ {print $4, $9, $12}')
     d_dt=$(echo "$out" | awk '/^kinetic-box: phi/ {print $NF}')
     d_ratio=$(echo "$out" | sed -n 's/.*kinetic-box result: .* ratio \([^ ]*\) .*/\1/p')
-    out=$(mpirun --oversubscribe -np "$p" "$lmp" -in "$root/bench/in.granular-box" -log none \
+    out=$(best mpirun --oversubscribe -np "$p" "$lmp" -in "$root/bench/in.granular-box" -log none \
       -var n "$n" -var phi "$phi" -var measure "$measure")
     read -r s_wall s_steps s_atoms < <(echo "$out" | awk '/^Loop time of/ {w=$4; s=$9; a=$12} END {print w, s, a}')
     s_dt=$(echo "$out" | sed -n 's/.*granular-box result: .* dt \([^ ]*\) tc.*/\1/p')

@@ -283,6 +283,18 @@ void FixDSMCBubble::build_scopes() {
   double rmax = 0;
   if (nearest)
     for (int q = 0; q < atom->nlocal + atom->nghost; ++q) rmax = std::max(rmax, radius[q]);
+  // bubbles of one size (here and in the ghosts): a partner's terms below are constants,
+  // evaluated as the loops would evaluate them, and no partner's radius is read
+  const int *mask = atom->mask;
+  double r_one = -1;
+  bool one_size = true;
+  for (int q = 0; q < atom->nlocal + atom->nghost && one_size; ++q) {
+    if (!(mask[q] & groupbit)) continue;
+    if (r_one < 0) r_one = radius[q];
+    one_size = radius[q] == r_one;
+  }
+  const double solid_one = 4.0 / 3.0 * M_PI * r_one * r_one * r_one;
+  const double d2_one = 4.0 * r_one * r_one, d3_one = 8.0 * r_one * r_one * r_one;
   for (int b = 0; b < pair_->binned_count(); b++) {
     const int i = pair_->binned_index(b);
     if (i >= atom->nlocal) continue;
@@ -302,6 +314,12 @@ void FixDSMCBubble::build_scopes() {
       scope_partners_.push_back(j);
       if (list_radius > rs && !(key & PairDSMCBubble::kInner)) continue;
       ++sc.inside;
+      if (one_size) {
+        solid += solid_one;
+        d2 += d2_one;
+        d3 += d3_one;
+        continue;
+      }
       const double r = radius[j];
       solid += 4.0 / 3.0 * M_PI * r * r * r;
       d2 += 4.0 * r * r;
@@ -325,6 +343,20 @@ void FixDSMCBubble::build_scopes() {
     double last_radius = -1, last_weight = 0;
     const std::size_t first_weight = scope_weights_.size();
     bool uniform = true;
+    if (one_size) {
+      // the loop below with every radius r_one: one weight, summed over the partners within Rs
+      const double dij = radius[i] + r_one;
+      const double gij = bubbly::dsmc::g0_santos(g_mono, phi, 2.0 * radius[i], 2.0 * r_one, sauter);
+      const double w = M_PI * dij * dij * gij / vs;
+      sc.weight_max = std::max(sc.weight_max, w);
+      for (int k = sc.begin; k < sc.end; ++k) {
+        if (list_radius > rs && !(candidates_[std::size_t(k - sc.begin)] & PairDSMCBubble::kInner))
+          continue;
+        sc.weight += w;
+      }
+      scopes_.push_back(sc);
+      continue;
+    }
     for (int k = sc.begin; k < sc.end; ++k) {
       const int j = scope_partners_[std::size_t(k)];
       if (radius[j] != last_radius) {
