@@ -26,6 +26,21 @@ phis="${PHIS:-0.1 0.3}"
 skin="${SKIN:-1}"
 dtb="${DTB:-0}"
 repeat="${REPEAT:-1}"
+[[ "$repeat" =~ ^[1-9][0-9]*$ ]] || { echo "bench/dsmc.sh: REPEAT must be a whole number >= 1, not '$repeat'" >&2; exit 2; }
+best() {  # the output of the fastest of $repeat runs of "$@" (by its last loop time)
+  local out wall best_out="" best_wall=""
+  for _ in $(seq "$repeat"); do
+    # (set -e does not reach into a command substitution: a failed run stops the script here)
+    out=$("$@") || { printf '%s\n' "$out" >&2; return 1; }
+    wall=$(echo "$out" | awk '/^Loop time of/ {w=$4} END {print w}')
+    [ -n "$wall" ] || { printf '%s\n' "$out" >&2; echo "bench/dsmc.sh: no loop time in the run's output" >&2; return 1; }
+    if [ -z "$best_wall" ] || python3 -c "import sys; sys.exit(not $wall < $best_wall)"; then
+      best_out="$out"
+      best_wall="$wall"
+    fi
+  done
+  echo "$best_out"
+}
 lmp="$(cat "$root/build/lammps-executable")"
 plugin="${PLUGIN:-$root/build/bubblyplugin.so}"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
@@ -44,18 +59,6 @@ for phi in $phis; do
   for p in "${ranks[@]}"; do
     steps=$(python3 -c "import math; print(max(10, int(math.ceil($measure / $fdt))))")
     [ "$dtb" = 0 ] || steps="${STEPS:-500}"
-    best() {  # the output of the fastest of $repeat runs of "$@" (by its last loop time)
-      local out wall best_out="" best_wall=""
-      for _ in $(seq "$repeat"); do
-        out=$("$@")
-        wall=$(echo "$out" | awk '/^Loop time of/ {w=$4} END {print w}')
-        if [ -z "$best_wall" ] || python3 -c "import sys; sys.exit(not $wall < $best_wall)"; then
-          best_out="$out"
-          best_wall="$wall"
-        fi
-      done
-      echo "$best_out"
-    }
     out=$(best mpirun --oversubscribe -np "$p" "$lmp" -in "$root/cases/kinetic-box/in.kinetic-box" -log none \
       -var plugin "$plugin" -var N "$N" -var phi "$phi" -var fdt "$fdt" -var steps "$steps" \
       -var skin "$skin" -var dtb "$dtb")
