@@ -343,11 +343,15 @@ void FixDSMCBubble::build_scopes() {
     double last_radius = -1, last_weight = 0;
     const std::size_t first_weight = scope_weights_.size();
     bool uniform = true;
+    // pi d_ij^2 g_ij / V_s of a partner of radius rj
+    auto pair_weight = [&](double rj) {
+      const double dij = radius[i] + rj;
+      const double gij = bubbly::dsmc::g0_santos(g_mono, phi, 2.0 * radius[i], 2.0 * rj, sauter);
+      return M_PI * dij * dij * gij / vs;
+    };
     if (one_size) {
       // the loop below with every radius r_one: one weight, summed over the partners within Rs
-      const double dij = radius[i] + r_one;
-      const double gij = bubbly::dsmc::g0_santos(g_mono, phi, 2.0 * radius[i], 2.0 * r_one, sauter);
-      const double w = M_PI * dij * dij * gij / vs;
+      const double w = pair_weight(r_one);
       sc.weight_max = std::max(sc.weight_max, w);
       for (int k = sc.begin; k < sc.end; ++k) {
         if (list_radius > rs && !(candidates_[std::size_t(k - sc.begin)] & PairDSMCBubble::kInner))
@@ -361,10 +365,7 @@ void FixDSMCBubble::build_scopes() {
       const int j = scope_partners_[std::size_t(k)];
       if (radius[j] != last_radius) {
         last_radius = radius[j];
-        const double dij = radius[i] + radius[j];
-        const double gij =
-            bubbly::dsmc::g0_santos(g_mono, phi, 2.0 * radius[i], 2.0 * radius[j], sauter);
-        const double w = M_PI * dij * dij * gij / vs;
+        const double w = pair_weight(radius[j]);
         uniform = uniform && (k == sc.begin || w == last_weight);
         last_weight = w;
       }
@@ -524,8 +525,8 @@ void FixDSMCBubble::propose(int round, int rounds) {
   const double factor = acceptance_factor();
   const double rs2 = pair_->scope() * pair_->scope();
   const uint32_t lo = uint32_t(step), hi = uint32_t(uint64_t(step) >> 32);
-  // LAMMPS's per-atom arrays are contiguous: a partner's velocity and position without
-  // reading its row pointer first (one dependent load fewer on the draws that reach it)
+  // LAMMPS's per-atom arrays are contiguous: the prefetches below address a partner's velocity
+  // and position without waiting for its row pointer
   double *const v0 = atom->nmax > 0 ? v[0] : nullptr, *const x0 = atom->nmax > 0 ? x[0] : nullptr;
   // The scopes in blocks: the draws and bounds of a block first, the partners the bound lets
   // through fetched ahead, then each scope in order as if alone. The partner is a random one of
