@@ -309,22 +309,38 @@ void FixDSMCBubble::build_scopes() {
     // scope fraction and Sauter mean diameter <d^3>/<d^2> (of i and its scope within Rs)
     double solid = 0, d2 = 4.0 * radius[i] * radius[i],
            d3 = 8.0 * radius[i] * radius[i] * radius[i];
-    for (const uint64_t key : candidates_) {
-      const int j = PairDSMCBubble::index_of(key);
-      scope_partners_.push_back(j);
-      if (list_radius > rs && !(key & PairDSMCBubble::kInner)) continue;
-      ++sc.inside;
-      if (one_size) {
+    // (without a branch on "within Rs", which is a coin toss per partner: one partner at a time
+    // with zero added for one beyond Rs, or for one size the count first, the same sums)
+    const bool verlet = list_radius > rs;
+    const std::size_t first = scope_partners_.size();
+    scope_partners_.resize(first + candidates_.size());
+    int *partner = scope_partners_.data() + first;
+    int inside = 0;
+    if (one_size) {
+      for (std::size_t k = 0; k < candidates_.size(); ++k) {
+        const uint64_t key = candidates_[k];
+        partner[k] = PairDSMCBubble::index_of(key);
+        inside += !verlet || (key & PairDSMCBubble::kInner);
+      }
+      for (int c = 0; c < inside; ++c) {
         solid += solid_one;
         d2 += d2_one;
         d3 += d3_one;
-        continue;
       }
-      const double r = radius[j];
-      solid += 4.0 / 3.0 * M_PI * r * r * r;
-      d2 += 4.0 * r * r;
-      d3 += 8.0 * r * r * r;
+    } else {
+      for (std::size_t k = 0; k < candidates_.size(); ++k) {
+        const uint64_t key = candidates_[k];
+        const int j = PairDSMCBubble::index_of(key);
+        partner[k] = j;
+        const bool in = !verlet || (key & PairDSMCBubble::kInner);
+        inside += in;
+        const double r = radius[j];
+        solid += in ? 4.0 / 3.0 * M_PI * r * r * r : 0.0;
+        d2 += in ? 4.0 * r * r : 0.0;
+        d3 += in ? 8.0 * r * r * r : 0.0;
+      }
     }
+    sc.inside = inside;
     sc.end = int(scope_partners_.size());
     sc.near_begin = sc.near_end = int(near_.size());
     if (nearest) {
@@ -353,11 +369,7 @@ void FixDSMCBubble::build_scopes() {
       // the loop below with every radius r_one: one weight, summed over the partners within Rs
       const double w = pair_weight(r_one);
       sc.weight_max = std::max(sc.weight_max, w);
-      for (int k = sc.begin; k < sc.end; ++k) {
-        if (list_radius > rs && !(candidates_[std::size_t(k - sc.begin)] & PairDSMCBubble::kInner))
-          continue;
-        sc.weight += w;
-      }
+      for (int c = 0; c < sc.inside; ++c) sc.weight += w;
       scopes_.push_back(sc);
       continue;
     }
@@ -372,9 +384,8 @@ void FixDSMCBubble::build_scopes() {
       scope_weights_.push_back(last_weight);
       sc.weight_max = std::max(sc.weight_max, last_weight);
       // the seed's model: the weight of the partners within Rs (count_substeps' first test)
-      if (list_radius > rs && !(candidates_[std::size_t(k - sc.begin)] & PairDSMCBubble::kInner))
-        continue;
-      sc.weight += last_weight;
+      const bool in = !verlet || (candidates_[std::size_t(k - sc.begin)] & PairDSMCBubble::kInner);
+      sc.weight += in ? last_weight : 0.0;
     }
     // one weight for all (then weight_max): the next scope writes over this one's
     if (uniform)

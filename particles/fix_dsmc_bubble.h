@@ -21,6 +21,7 @@ FixStyle(dsmc/bubble,FixDSMCBubble);
 #include <cstdint>
 #include <vector>
 
+#include "dsmc/huge_pages.h"
 #include "fix.h"
 #include "phase_timer.h"
 
@@ -110,18 +111,21 @@ class FixDSMCBubble : public Fix {
     // weight (bubbles of one size), which is then weight_max: a monodisperse scope stores none
     int weights;
     double speed;  // |v_i| at count_substeps, for the first round's acceptance bound
-    double weight_of(const std::vector<double> &w, int k) const {
+    template <class Weights>
+    double weight_of(const Weights &w, int k) const {
       return weights < 0 ? weight_max : w[std::size_t(weights + k - begin)];
     }
   };
-  std::vector<Scope> scopes_;
+  template <class T>
+  using Big = std::vector<T, bubbly::dsmc::HugePageAllocator<T>>;
+  Big<Scope> scopes_;
   bigint scopes_step_ = -1;  // last step the scopes were used (-1: never built)
-  std::vector<int> scope_partners_;
+  Big<int> scope_partners_;
   // per scope, the partners (indices into scope_partners_) closer than r_i + r_max + skin at the
   // rebuild: the only ones that can overlap i before the next one (each bubble moves less than
   // half the skin), so the nearest-neighbour search reads these instead of the whole scope
-  std::vector<int> near_;
-  std::vector<double> scope_weights_;  // pi d_ij^2 g_ij / V_s of each partner (Scope::weights)
+  Big<int> near_;
+  Big<double> scope_weights_;  // pi d_ij^2 g_ij / V_s of each partner (Scope::weights)
   std::vector<uint64_t> candidates_;   // id << 32 | local index, in id order
   void build_scopes();
   int count_substeps();  // returns the largest n_i of this rank

@@ -77,16 +77,20 @@ TEST(Santos, ReducesToTheMonodisperseValueAndScalesWithSize) {
   EXPECT_NEAR(g0_santos(g, phi, 2e-3, 6e-3, 5e-3), base + (g - base) * 0.6, 1e-14);
 }
 
-TEST(ScopeKeys, RadixSortIsStdSort) {
-  // unique ids in the high word (dense, sparse and beyond 2^24), any low word
+TEST(ScopeKeys, SortIsStdSort) {
+  // unique ids in the high word (dense, sparse, beyond 2^24, and bunched: most in a narrow
+  // range with a few far off, which crowds the buckets), any low word
   std::mt19937_64 rng(11);
   std::vector<uint64_t> scratch;
-  for (const uint64_t id_range : {uint64_t(200), uint64_t(100000), uint64_t(1) << 31})
+  for (const uint64_t id_range : {uint64_t(200), uint64_t(100000), uint64_t(1) << 31, uint64_t(0)})
     for (const std::size_t n : {std::size_t(0), std::size_t(1), std::size_t(47), std::size_t(48),
                                 std::size_t(153), std::size_t(1000)}) {
       std::vector<uint64_t> ids;
-      while (ids.size() < std::min<std::size_t>(n, id_range)) {
-        const uint64_t id = rng() % id_range;
+      const std::size_t want = id_range ? std::min<std::size_t>(n, id_range) : n;
+      while (ids.size() < want) {
+        // bunched: 9 in 10 among 2000 consecutive ids, the rest anywhere below 10^6
+        const uint64_t id = id_range ? rng() % id_range
+                                     : (rng() % 10 ? 500000 + rng() % 2000 : rng() % 1000000);
         if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
       }
       std::vector<uint64_t> keys;
@@ -94,6 +98,6 @@ TEST(ScopeKeys, RadixSortIsStdSort) {
       std::vector<uint64_t> expect = keys;
       std::sort(expect.begin(), expect.end());
       sort_by_id(keys, scratch);
-      EXPECT_EQ(keys, expect) << "n " << n << " ids below " << id_range;
+      EXPECT_EQ(keys, expect) << "n " << n << " ids below " << id_range << " (0: bunched)";
     }
 }
