@@ -424,6 +424,7 @@ int FixDSMCBubble::count_substeps() {
   const double reach = uses_positions() ? 1.0 / pair_->scope() : 0.0;
   double vmax_all = vmax;
   if (uses_positions()) MPI_Allreduce(&vmax, &vmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double factor = acceptance_factor();
   int most = 1;
   for (auto &sc : scopes_) {
     const int i = sc.i;
@@ -436,7 +437,7 @@ int FixDSMCBubble::count_substeps() {
     const int nscope = sc.end - sc.begin;
     double n_accept = 1;
     if (uses_positions())
-      n_accept = std::ceil(acceptance_factor() * 0.5 * double(nscope) * sc.weight_max *
+      n_accept = std::ceil(factor * 0.5 * double(nscope) * sc.weight_max *
                            (speed + vmax_all) * dt);
     if (sc.weight * (speed + vmax) * dt <= local_step_ && n_reach <= 1 && n_accept <= 1) {
       sc.substeps = 1;
@@ -559,7 +560,9 @@ void FixDSMCBubble::propose(int round, int rounds) {
     for (std::size_t s = s0; s < s1; ++s) {
       const auto &sc = scopes_[s];
       // bubble i spreads its n_i sub-steps evenly over the rounds of this step
-      if (round * sc.substeps / rounds == (round + 1) * sc.substeps / rounds) continue;
+      // (every bubble proposes in a step of one round)
+      if (rounds > 1 && round * sc.substeps / rounds == (round + 1) * sc.substeps / rounds)
+        continue;
       const int i = sc.i;
       const int nscope = sc.end - sc.begin;
       // counter-based draws keyed on (seed, bubble id), counted by step and round
