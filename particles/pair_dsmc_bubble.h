@@ -61,7 +61,7 @@ class PairDSMCBubble : public Pair {
   double bin_lo_[3] = {0, 0, 0}, bin_size_[3] = {1, 1, 1};
   int nbins_[3] = {1, 1, 1}, reach_[3] = {1, 1, 1};
   std::vector<int> bin_start_;  // first binned atom of each cell, and the total at the end
-  mutable std::vector<uint64_t> sort_scratch_;  // scope_of's radix sort
+  mutable std::vector<uint64_t> sort_scratch_;  // scope_of's key sort
   struct BinnedAtom {
     double x[3];
     uint64_t key;  // id << 32 | local or ghost index
