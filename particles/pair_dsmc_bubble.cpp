@@ -216,5 +216,5 @@ void PairDSMCBubble::scope_of(int i, std::vector<uint64_t> &keys, double inner_r
     }
   }
   keys.resize(n);
-  bubbly::dsmc::sort_by_id(keys, sort_scratch_);
+  bubbly::dsmc::sort_by_id(keys, sort_scratch_, &sort_bunched_);
 }

@@ -62,6 +62,7 @@ class PairDSMCBubble : public Pair {
   int nbins_[3] = {1, 1, 1}, reach_[3] = {1, 1, 1};
   std::vector<int> bin_start_;  // first binned atom of each cell, and the total at the end
   mutable std::vector<uint64_t> sort_scratch_;  // scope_of's key sort
+  mutable unsigned sort_bunched_ = 0;            // and its hint (dsmc/sort_keys.h)
   struct BinnedAtom {
     double x[3];
     uint64_t key;  // id << 32 | local or ghost index

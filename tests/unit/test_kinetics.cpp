@@ -97,7 +97,15 @@ TEST(ScopeKeys, SortIsStdSort) {
       for (const uint64_t id : ids) keys.push_back(id << 32 | (rng() & 0xffffffffu));
       std::vector<uint64_t> expect = keys;
       std::sort(expect.begin(), expect.end());
+      std::vector<uint64_t> hinted = keys;
       sort_by_id(keys, scratch);
       EXPECT_EQ(keys, expect) << "n " << n << " ids below " << id_range << " (0: bunched)";
+      // with the hint, whichever sort it picks: after bunched ids (on), and after spread ones
+      for (unsigned hint : {0u, 1u, 15u})
+        for (int again = 0; again < 2; ++again) {
+          std::vector<uint64_t> k = hinted;
+          sort_by_id(k, scratch, &hint);
+          EXPECT_EQ(k, expect) << "n " << n << " ids below " << id_range << " hint " << hint;
+        }
     }
 }
