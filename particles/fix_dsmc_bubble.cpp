@@ -410,41 +410,41 @@ int FixDSMCBubble::count_substeps() {
   // n_i = ceil(f_i dt / local_step) from an upper bound of the collision frequency (Algorithm
   // 3.1 line 4), f_i = sum_j w_j |v_i - v_j| <= sqrt(W sum_j w_j |v_i - v_j|^2) (Cauchy-Schwarz,
   // w_j = pi d_ij^2 g_ij / V_s, W = sum w_j), which needs sums, not a root per partner: it
-  // exceeds f_i by ~8% for Maxwellian velocities, so the sub-steps are a little shorter
+  // exceeds f_i by ~8% for Maxwellian velocities, so the sub-steps are a little shorter.
+  // Two more limits for the seed's model, from |v_ij|max, the largest |v_i - v_j| over the
+  // partners (Algorithm 3.1 line 7): R_s^new = max(|v_i|, |v_ij|max) dt / n_i, how far i and its
+  // partners get in a sub-step, stays within Rs (every partner i could reach is in its scope);
+  // and the acceptance c N_V / (2 V_s) w_j |g| dt / n_i over a Verlet list of N_V partners stays
+  // below 1, so that no draw is capped. The partners, their weights and velocities are the same
+  // on any rank layout, hence n_i too
   double **v = atom->v, **x = atom->x;
   const double dt = update->dt;
-  // a cheaper bound first, |v_i - v_j| <= |v_i| + max_j |v_j|, which settles n_i = 1 for most
-  // bubbles of a dilute or slow system without visiting the partners
+  const bool seed = uses_positions();
+  const double reach = seed ? 1.0 / pair_->scope() : 0.0;
+  const double factor = acceptance_factor();
+  // a bound that visits no partner settles n_i = 1 for most bubbles of a dilute or slow system:
+  // |v_i - v_j| <= |v_i| + max |v| (of this rank; over all ranks for the two limits, so that
+  // they do not depend on the layout), with the scope's weight of the rebuild for f_i
   const double vmax = fastest_speed();
   fastest_ = vmax;
-  // Algorithm 3.1 line 7: R_s^new = max(|v_i|, |v_ij|max) Delta t_p,i is how far i and its
-  // partners get in a sub-step; the seed's model keeps it within the scope Rs (every partner i
-  // could reach is in its scope) by shortening the sub-step, bounded by (|v_i| + max |v|) dt / n_i
-  // (the speeds' maximum over all ranks, so that n_i does not depend on the layout)
-  const double reach = uses_positions() ? 1.0 / pair_->scope() : 0.0;
   double vmax_all = vmax;
-  if (uses_positions()) MPI_Allreduce(&vmax, &vmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
-  const double factor = acceptance_factor();
+  if (seed) MPI_Allreduce(&vmax, &vmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
   int most = 1;
   for (auto &sc : scopes_) {
     const int i = sc.i;
-    const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
-    sc.speed = speed;
-    const double n_reach = std::ceil((speed + vmax_all) * dt * reach);
-    // the seed's acceptance, c N_V / (2 V_s) w_j |g| dt over a Verlet list of N_V partners, is
-    // at most the bound propose() tests first: enough sub-steps that it stays below 1, so that
-    // no draw is capped (a bound on the partners' weights and speeds; visits none of them)
+    const double *vi = v[i];
+    const double speed = std::sqrt(vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
     const int nscope = sc.end - sc.begin;
-    double n_accept = 1;
-    if (uses_positions())
-      n_accept = std::ceil(factor * 0.5 * double(nscope) * sc.weight_max *
-                           (speed + vmax_all) * dt);
-    if (sc.weight * (speed + vmax) * dt <= local_step_ && n_reach <= 1 && n_accept <= 1) {
-      sc.substeps = 1;
-      sc.dt_sub = dt;
+    // the largest acceptance and reach per unit of |v_ij|max dt (zero for the impact model)
+    const double accept_per = seed ? factor * 0.5 * double(nscope) * sc.weight_max : 0.0;
+    sc.relative = speed + vmax;
+    sc.substeps = 1;
+    sc.dt_sub = dt;
+    const double loose = speed + vmax_all;
+    if (sc.weight * (speed + vmax) * dt <= local_step_ && loose * dt * reach <= 1.0 &&
+        accept_per * loose * dt <= 1.0)
       continue;
-    }
-    double s1[3] = {0, 0, 0}, s2 = 0, weight = sc.weight;
+    double s1[3] = {0, 0, 0}, s2 = 0, weight = sc.weight, g2max = 0;
     if (reach > 0) weight = 0;  // the seed's model: the partners within Rs now
     for (int k = sc.begin; k < sc.end; ++k) {
       double w = sc.weight_of(scope_weights_, k);
@@ -462,12 +462,18 @@ int FixDSMCBubble::count_substeps() {
       s1[1] += w * vj[1];
       s1[2] += w * vj[2];
       s2 += w * (vj[0] * vj[0] + vj[1] * vj[1] + vj[2] * vj[2]);
+      // |v_i - v_j|^2 as propose computes it, of every partner it may draw
+      const double g[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
+      g2max = std::max(g2max, g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
     }
-    const double *vi = v[i];
+    const double gmax = std::sqrt(g2max);
+    sc.relative = gmax;
     const double g2 = weight * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]) -
                       2.0 * (vi[0] * s1[0] + vi[1] * s1[1] + vi[2] * s1[2]) + s2;
     const double f = std::sqrt(std::max(0.0, weight * g2));
-    const double n = std::max({std::ceil(f * dt / local_step_), n_reach, n_accept});
+    const double n = std::max({std::ceil(f * dt / local_step_),
+                               std::ceil(std::max(speed, gmax) * dt * reach),
+                               std::ceil(accept_per * gmax * dt)});
     sc.substeps = std::max(1, int(std::min(n, double(max_substeps_))));
     sc.dt_sub = dt / sc.substeps;
     most = std::max(most, sc.substeps);
@@ -575,14 +581,15 @@ void FixDSMCBubble::propose(int round, int rounds) {
       // acceptance is c P_ij, c the model's factor (acceptance_factor). Compared squared, so
       // that the root is taken only for a collision. Most draws are rejected by the bound
       // |g| <= |v_i| + max |v_j| before the partner is looked at; the bound never rejects a
-      // draw the exact test would accept, nor hides a new largest acceptance
+      // draw the exact test would accept, nor hides a new largest acceptance (in the first
+      // round |g| is bounded per scope by count_substeps: Scope::relative)
       st.pfactor = 0.5 * double(nscope) * sc.dt_sub;
       st.u = u01(st.r.v[1]);
-      // (|v_i| as count_substeps found it, until a round's collisions change it)
-      const double speed =
-          round == 0 ? sc.speed
-                     : std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
-      st.bound = factor * st.pfactor * sc.weight_max * (speed + fastest_) * (1 + 1e-12);
+      const double relative =
+          round == 0 ? sc.relative
+                     : std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]) +
+                           fastest_;
+      st.bound = factor * st.pfactor * sc.weight_max * relative * (1 + 1e-12);
       st.pick = SIZE_MAX;
       if (st.u < st.bound || st.bound * st.bound > max_probability2_) {
         st.pick = std::size_t(sc.begin + int(u01(st.r.v[0]) * double(nscope)));

@@ -110,7 +110,9 @@ class FixDSMCBubble : public Fix {
     // where the partners' weights start in scope_weights_, or -1 when all partners have one
     // weight (bubbles of one size), which is then weight_max: a monodisperse scope stores none
     int weights;
-    double speed;  // |v_i| at count_substeps, for the first round's acceptance bound
+    // a bound of |v_i - v_j| over the partners at count_substeps: the first round's acceptance
+    // bound in propose (|v_i| + max |v| or less)
+    double relative;
     template <class Weights>
     double weight_of(const Weights &w, int k) const {
       return weights < 0 ? weight_max : w[std::size_t(weights + k - begin)];

@@ -238,6 +238,8 @@ bubbly_dsmc_check(dsmc_seed_enskog_steady frequency --phi --report 0.01 0.1 0.3)
 bubbly_dsmc_check(dsmc_seed_haff_cooling --tolerance 0.10 --N 4000 haff --e 0.8 --phi 0.05)
 bubbly_dsmc_check(dsmc_seed_substeps_3_ranks --ranks 3 --steps 8 frequency --phi --report 0.1 0.3 --fdt 1.0)
 bubbly_dsmc_check(dsmc_bitwise_across_layouts --steps 200 bitwise --layouts 1 2 3 4)
+# the sub-steps and the rate of a box moving at 20 thermal speeds are those of the box at rest
+bubbly_dsmc_check(dsmc_seed_galilean --N 20000 --steps 200 galilean)
 # positions moved within the step (several rounds at f dt = 1) stay bitwise across layouts
 bubbly_dsmc_check(dsmc_seed_bitwise_substeps --steps 12 bitwise --layouts 1 2 3 --fdt 1.0)
 bubbly_dsmc_check(dsmc_impact_bitwise_across_layouts --model impact --steps 200 bitwise --layouts 1 3)

@@ -5,10 +5,11 @@
             [--regenerate]
 
 Runs the coupled column for --steps flow steps (2.5 s by default: the plume has reached the top,
-gas is leaving and liquid flows back in through the slits) on 1:1 and compares with tests/coupling/reference/column.ref: the gas
-hold-up at the end and averaged over the second half, the bubbles inserted and in the column,
-and the liquid's axial velocity at z = 0.56 H, y = 0.5 D (its maximum over x and its mean). The
-run is deterministic on one layout (counter-based random numbers), so the stored values should
+gas is leaving and liquid flows back in through the slits) on 1:1 and compares with
+tests/coupling/reference/column.ref: the gas hold-up at the end and averaged over the second
+half, the bubbles requested (inserted + owed), inserted and in the column, and the liquid's
+axial velocity at z = 0.56 H, y = 0.5 D (its maximum over x and its mean). The run is
+deterministic on one layout (counter-based random numbers), so the stored values should
 come back to round-off; the tolerances (stated per value below) leave room for other compilers
 and libraries, whose round-off the plume amplifies. Also checks that the liquid impulse equals
 minus the interphase impulse on the bubbles and the gas volume on the grid equals the bubbles'
@@ -28,8 +29,11 @@ from t1_runs import column_command, program_arguments, run
 
 REFERENCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "reference", "column.ref")
 # value: relative tolerance
-TOLERANCE = {"holdup_end": 0.03, "holdup_mean": 0.03, "inserted": 0.0, "in_column": 0.03,
-             "w_max": 0.05, "w_mean": 0.10}
+# (the bubbles the nozzles were asked for by the end, inserted + still owed, follow from the
+# gas rate and the nozzles' random phases alone: exact; how many of them are in depends on the
+# sparger's overlap checks, which the collisions' round-off can turn: within 0.5 %)
+TOLERANCE = {"holdup_end": 0.03, "holdup_mean": 0.03, "requested": 0.0, "inserted": 0.005,
+             "in_column": 0.03, "w_max": 0.05, "w_mean": 0.10}
 
 
 def main():
@@ -64,6 +68,7 @@ def main():
     header = next(r for r in rows if r[:2] == ["Step", "Time"])
     last = [r for r in rows if len(r) == len(header) and r[0].isdigit()][-1]
     row = dict(zip(header, map(float, last)))
+    values["requested"] = row["f_sparger[1]"] + row["f_sparger[5]"]
     values["inserted"] = row["f_sparger[1]"]
     values["in_column"] = row["Atoms"]
     nz, ny, nx = w.shape
@@ -111,6 +116,10 @@ def main():
         name, value = line.split()
         ref[name] = float(value)
     for name, value in values.items():
+        if name not in ref:
+            print("%-12s %.6e  no reference in %s FAIL" % (name, value, REFERENCE))
+            ok = False
+            continue
         tol = TOLERANCE[name]
         dev = abs(value - ref[name]) / max(abs(ref[name]), 1e-300)
         good = dev <= tol

@@ -315,6 +315,31 @@ def relax(args):
     return 0 if ok else 1
 
 
+def galilean(args):
+    """The box moving as a whole at --shift thermal speeds: the sub-steps of Algorithm 3.1 (the
+    local collision step and the reach R_s^new, line 7, from the relative velocities |v_ij|) and
+    the collision rate must be those of the box at rest; a bound on the absolute speeds would
+    split the step ever finer as the box moves faster (11 rounds instead of 2 at 20 thermal
+    speeds, f dt = 0.1) and shift the rate."""
+    rows = []
+    for shift in (0.0, args.shift):
+        r = result(run(args, args.ranks, phi=args.phi, N=args.N, steps=args.steps, seed=args.seed,
+                       fdt=args.fdt, shift=shift))
+        rows.append(r)
+        print("shift %5.1f sqrt(theta): collisions %.0f ratio to Enskog %.5f, largest n_i %.0f, deferred %.0f"
+              % (shift, r["coll"], r["ratio"], r["substeps"], r["deferred"]))
+    a, b = rows
+    # the two runs draw the same numbers on nearly the same relative velocities: the counts
+    # differ by far less than the independent-sample noise used as the bound
+    noise = math.sqrt(1.0 / a["coll"] + 1.0 / b["coll"])
+    diff = abs(b["ratio"] / a["ratio"] - 1)
+    print("rate difference %.2e (bound 3 x noise %.2e); largest n_i %.0f and %.0f"
+          % (diff, 3 * noise, a["substeps"], b["substeps"]))
+    ok = diff < 3 * noise and a["substeps"] == b["substeps"] and b["dp"] < 1e-12
+    print("PASS" if ok else "FAIL")
+    return 0 if ok else 1
+
+
 def bitwise(args):
     """With the bubble ids fixed by a data file, the collisions and final velocities must be
     bitwise the same on every rank layout (draws keyed on ids, scopes in id order, one
@@ -408,10 +433,14 @@ def main():
     b.add_argument("--layouts", type=int, nargs="+", default=[1, 2, 3, 4])
     b.add_argument("--nn", type=float, default=0, help="nearest_neighbour with this tau_l (0: off)")
     b.add_argument("--fdt", type=float, default=0.02, help="f_Enskog * dt (above 1/3: sub-steps)")
+    gl = sub.add_parser("galilean")
+    gl.add_argument("--phi", type=float, default=0.3)
+    gl.add_argument("--fdt", type=float, default=0.1, help="f_Enskog * dt")
+    gl.add_argument("--shift", type=float, default=20.0, help="the box's speed in thermal speeds")
     bn = sub.add_parser("boundary-nearest")
     bn.add_argument("--layouts", type=int, nargs="+", default=[2, 3])
     args = ap.parse_args()
-    return {"boundary-nearest": boundary_nearest, "frequency": frequency, "haff": haff, "bitwise": bitwise, "mixture": mixture, "relax": relax,
+    return {"boundary-nearest": boundary_nearest, "frequency": frequency, "haff": haff, "bitwise": bitwise, "galilean": galilean, "mixture": mixture, "relax": relax,
             "walls": walls}[args.what](args)
 
 
