@@ -4,6 +4,7 @@
 #include <Random123/philox.h>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -444,6 +445,33 @@ int FixDSMCBubble::count_substeps() {
     if (sc.weight * (speed + vmax) * dt <= local_step_ && loose * dt * reach <= 1.0 &&
         accept_per * loose * dt <= 1.0)
       continue;
+    if (seed) {
+      // the seed's model reads each partner's position to keep those within Rs now; first a
+      // pass over the velocities alone, all N_V partners counted: its |v_ij|max is the loop's
+      // below (the same values in the same order), and sqrt(W_all sum_all w_j |v_i - v_j|^2)
+      // bounds f_i (a superset of positive terms; the margins cover both sums' round-off and
+      // the cancellation in the loop's expanded square). Where they settle n_i = 1, so would
+      // the loop: the same n_i, without the positions
+      double w_all = 0, t2 = 0, g2max = 0;
+      for (int k = sc.begin; k < sc.end; ++k) {
+        const double w = sc.weight_of(scope_weights_, k);
+        const double *vj = v[scope_partners_[std::size_t(k)]];
+        const double g[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
+        const double gg = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+        w_all += w;
+        t2 += w * gg;
+        g2max = std::max(g2max, gg);
+      }
+      const double gmax = std::sqrt(g2max);
+      const double eps = 4.0 * double(nscope + 8) * std::numeric_limits<double>::epsilon();
+      const double bound2 = w_all * (1.0 + eps) *
+                            (t2 * (1.0 + eps) + eps * w_all * (speed + vmax) * (speed + vmax));
+      if (std::sqrt(bound2) * dt <= local_step_ * (1.0 - eps) &&
+          std::max(speed, gmax) * dt * reach <= 1.0 && accept_per * gmax * dt <= 1.0) {
+        sc.relative = gmax;
+        continue;
+      }
+    }
     double s1[3] = {0, 0, 0}, s2 = 0, weight = sc.weight, g2max = 0;
     if (reach > 0) weight = 0;  // the seed's model: the partners within Rs now
     for (int k = sc.begin; k < sc.end; ++k) {
