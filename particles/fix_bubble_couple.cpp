@@ -650,19 +650,35 @@ int FixBubbleCouple::field_offset(const std::string &name) const {
   return cpl::contract::component_offset(fields_out_, name);
 }
 
-void FixBubbleCouple::stencil(const double x[3], Stencil &st) const {
+void FixBubbleCouple::stencil(const double x[3], Stencil &st, int i) const {
   bubbly::filter::make_stencil(x, grid_, filter_width_, st);
   const int d = bubbly::filter::stencil_outside(st, fields_.box);
-  if (d >= 0)
-    error->one(FLERR, fmt::format("fix bubble/couple: a bubble at ({}, {}, {}) needs cells {}..{} "
-                                  "along axis {}, outside this rank's coupling box {}",
-                                  x[0], x[1], x[2], st.cell[d][0], st.cell[d][st.count[d] - 1], d,
-                                  fields_.box.str()));
+  if (d < 0) return;
+  std::string who = "a bubble";
+  if (i >= 0 && i < atom->nlocal) {
+    // a local atom lies within half the neighbour skin of its sub-domain (LAMMPS moves it to
+    // its new owner beyond that), which the coupling box covers: one that is further out moved
+    // further than that in one bubble step
+    const double *v = atom->v[i], lo = domain->sublo[d], hi = domain->subhi[d];
+    const double out = x[d] < lo ? lo - x[d] : x[d] > hi ? x[d] - hi : 0.0;
+    who = fmt::format(
+        "bubble {} (moving at ({}, {}, {}) m/s; {} m outside this rank's "
+        "sub-domain [{}, {}] along axis {}, where LAMMPS keeps its atoms within half "
+        "the neighbour skin, {} m: it moved further than that in one bubble step, "
+        "faster than the liquid and the bubble step allow)",
+        atom->tag[i], v[0], v[1], v[2], out, lo, hi, d, 0.5 * neighbor->skin);
+  }
+  error->one(FLERR, fmt::format("fix bubble/couple: {} at ({}, {}, {}) needs cells {}..{} "
+                                "along axis {}, outside this rank's coupling box {}",
+                                who, x[0], x[1], x[2], st.cell[d][0], st.cell[d][st.count[d] - 1],
+                                d, fields_.box.str()));
 }
 
-const FixBubbleCouple::Stencil &FixBubbleCouple::stencil_at(const double x[3]) const {
+void FixBubbleCouple::reach(const double x[3], int i) const { stencil_at(x, i); }
+
+const FixBubbleCouple::Stencil &FixBubbleCouple::stencil_at(const double x[3], int i) const {
   if (x[0] != cached_x_[0] || x[1] != cached_x_[1] || x[2] != cached_x_[2]) {
-    stencil(x, cached_stencil_);
+    stencil(x, cached_stencil_, i);
     for (int d = 0; d < 3; ++d) cached_x_[d] = x[d];
   }
   return cached_stencil_;
@@ -704,7 +720,7 @@ void FixBubbleCouple::deposit_bubbles() {
     bubble_volume_ += vol;
     deposit_timer_.count(1);
     Stencil st;
-    stencil(x[n], st);
+    stencil(x[n], st, n);
     try {
       bubbly::filter::scatter_fixed(st, vol, volume_component_, deposits_, deposited_volume_);
     } catch (const std::range_error &e) {

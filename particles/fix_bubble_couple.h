@@ -47,6 +47,10 @@ class FixBubbleCouple : public Fix {
   int field_offset(const std::string &name) const;
   // every fields_out component at x, filter-weighted over the cells (seed §3.2)
   void interpolate(const double x[3], double *values) const;
+  // the stencil of local atom i at x, as interpolate and add_liquid_force then use it (cached):
+  // an error naming the bubble, its velocity and how far it is outside its sub-domain when its
+  // cells are outside this rank's coupling box
+  void reach(const double x[3], int i) const;
   // adds a force on the liquid (N, already weighted by dt_bub / dt_flow) at x to this flow
   // step's phi deposit, spread by the filter
   void add_liquid_force(const double x[3], const double f[3]);
@@ -95,8 +99,9 @@ class FixBubbleCouple : public Fix {
   // the filter's cells and weights around x (filter/mapping.h)
   using Stencil = bubbly::filter::Stencil;
   // the stencil at x, computed once for consecutive calls at the same position
-  const Stencil &stencil_at(const double x[3]) const;
-  void stencil(const double x[3], Stencil &s) const;
+  const Stencil &stencil_at(const double x[3], int i = -1) const;
+  // (i: the local atom at x, named in the error when its cells are outside the coupling box)
+  void stencil(const double x[3], Stencil &s, int i = -1) const;
   mutable Stencil cached_stencil_;
   mutable double cached_x_[3] = {NAN, NAN, NAN};
   // per cell of fields_.box: fields_'s components, then this flow step's liquid-force sums phi

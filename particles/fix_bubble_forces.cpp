@@ -247,6 +247,7 @@ void FixBubbleForces::initial_integrate(int) {
     const double d = 2.0 * radius[i], m = rmass[i];
     const double x0[3] = {x[i][0], x[i][1], x[i][2]}, v0[3] = {v[i][0], v[i][1], v[i][2]};
     double x1[3], v1[3], fp[3], u_dot_g = 0;
+    if (to_liquid) couple_->reach(x0, i);  // its cells, or an error that names it
     rise_sums_[0] += 1;
     rise_sums_[1] += cl::detail::dot(v0, gravity_);
     if (!rk4_) {
