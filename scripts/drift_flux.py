@@ -41,17 +41,23 @@ def holdup(vs, diameter):
 
 
 def main(argv):
-    diameter = 0.004
-    if "--diameter" in argv:
-        i = argv.index("--diameter")
-        diameter = float(argv[i + 1])
-        argv = argv[:i] + argv[i + 2:]
-    speeds = [float(a) for a in argv] or [0.01, 0.02, 0.03, 0.04, 0.05]
+    import argparse
+    ap = argparse.ArgumentParser(prog="drift_flux.py", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--diameter", type=float, default=0.004, help="bubble diameter, m (4 mm)")
+    ap.add_argument("vs", nargs="*", type=float, metavar="VS",
+                    help="superficial gas velocities, m/s (T2's 0.01 ... 0.05)")
+    a = ap.parse_args(argv)
+    if a.diameter <= 0:
+        ap.error("--diameter %g: must be > 0 (metres)" % a.diameter)
+    diameter, speeds = a.diameter, a.vs or [0.01, 0.02, 0.03, 0.04, 0.05]
     print("drift-flux estimate, %.3g mm bubbles (lone bubble slip %.4f m/s):"
           % (1e3 * diameter, terminal_velocity(diameter)))
     print("  v_s (m/s)  hold-up (%)  slip (m/s)")
     for vs in speeds:
-        eps = holdup(vs, diameter)
+        try:
+            eps = holdup(vs, diameter)
+        except ValueError as e:
+            ap.error(str(e))
         print("  %9.4f  %11.3f  %10.4f" % (vs, 100 * eps, terminal_velocity(diameter, eps)))
 
 

@@ -7,6 +7,7 @@ asked for, and plots the curve beside the drift-flux estimate from bubbly's own 
 
   holdup_curve.py [--case case.toml] [--vs 0.01,0.02,0.03,0.04,0.05] [--time 20] [--from 10]
                   [--layout A:B] [--out DIR] [--report-only] [--merge CSV] [--half-step-from VS]
+                  [--warm EPS]
 
   --case         the T2 case file beside this script (case.toml: 5 mm cells; case-10mm.toml)
   --time/--from  run length and the start of the averaging window, s
@@ -19,6 +20,11 @@ asked for, and plots the curve beside the drift-flux estimate from bubbly's own 
                  bubble sub-steps (the bubble step kept; default 0.035): at 4 cm/s the 10 mm
                  case's 5 ms step let the start-up circulation reach CFL 1 at 3.4 s, when the
                  bubble front met the top (README.md)
+  --warm         start each run warm (in.column's warm start): bubbles at gas fraction EPS, rising
+                 at the drift-flux slip at EPS, the liquid at rest; the runs go to DIR/vs-V-warmEPS
+                 and the point is marked as warm in the CSV's `warm` column (0: from an empty
+                 column, as the seed). A column that fills slowly (4-5 cm/s: its bubbles stay ~4 s
+                 and a cold start still rises at 13-20 s) reaches its developed state sooner.
 Writes DIR/holdup_curve.csv and DIR/holdup_curve.png and prints the table.
 """
 import argparse
@@ -32,6 +38,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 from column_report import column_thermo, progress_series  # noqa: E402
 from drift_flux import holdup as drift_flux_holdup  # noqa: E402
+from bubbly_column import terminal_velocity  # noqa: E402
 
 BUBBLE_DIAMETER = 0.004  # Table 7, as the case's in.column states it (scripts/bubbly new-column)
 
@@ -81,18 +88,22 @@ def main():
     ap.add_argument("--report-only", action="store_true")
     ap.add_argument("--merge")
     ap.add_argument("--half-step-from", type=float, default=0.035)
+    ap.add_argument("--warm", type=float, default=0.0)
     a = ap.parse_args()
     case = os.path.join(HERE, a.case)
     if not os.path.exists(case):
         sys.exit("holdup_curve.py: --case %s: no such file beside this script (%s)" % (a.case, HERE))
     if not 0 <= a.start < a.time:
         sys.exit("holdup_curve.py: --from %g must lie in [0, --time %g)" % (a.start, a.time))
+    if not 0 <= a.warm <= 0.3:
+        sys.exit("holdup_curve.py: --warm %g: the warm start's gas fraction must lie in (0, 0.3] "
+                 "(in.column), or 0 for a start from an empty column" % a.warm)
     speeds = [float(v) for v in a.vs.split(",")]
     volume, area, dt, substeps = column_volume(case)
     out = a.out or os.path.join(ROOT, "out", "t2-holdup-" + os.path.splitext(a.case)[0])
     rows = []
     for vs in speeds:
-        run_dir = os.path.join(out, "vs-%.3f" % vs)
+        run_dir = os.path.join(out, "vs-%.3f" % vs + ("-warm%.3f" % a.warm if a.warm else ""))
         if not a.report_only:
             step, sets = dt, []
             if vs >= a.half_step_from:
@@ -105,6 +116,9 @@ def main():
                       % (vs, a.half_step_from, step, substeps // 2))
             cmd = [os.path.join(ROOT, "scripts", "bubbly"), "run", case, "--var", "vs=%g" % vs,
                    "--steps", str(int(round(a.time / step))), "--out", run_dir, "--no-post"] + sets
+            if a.warm:
+                cmd += ["--var", "warm=%g" % a.warm,
+                        "--var", "warm_velocity=%.4f" % terminal_velocity(BUBBLE_DIAMETER, a.warm)]
             if a.layout:
                 cmd += ["--layout", a.layout]
             print("+ " + " ".join(cmd), flush=True)
@@ -112,7 +126,7 @@ def main():
                 sys.exit("holdup_curve.py: the run at v_s = %g m/s failed (%s)" % (vs, run_dir))
         p = (point(run_dir, vs, volume, area, a.start, a.time)
              if os.path.exists(os.path.join(run_dir, "run.log")) else None)
-        rows.append((vs, p, drift_flux_holdup(vs, BUBBLE_DIAMETER)))
+        rows.append((vs, p + (a.warm,) if p else None, drift_flux_holdup(vs, BUBBLE_DIAMETER)))
     if a.merge:
         have = {round(vs, 4) for vs, p, _ in rows if p}
         lines = open(a.merge).read().split("\n")
@@ -125,35 +139,41 @@ def main():
             vs = float(f[0])
             if round(vs, 4) not in have:
                 rows = [r for r in rows if round(r[0], 4) != round(vs, 4)]
-                rows.append((vs, (float(f[1]), float(f[2]), int(f[3]), float(f[4])), drift_flux_holdup(vs, BUBBLE_DIAMETER)))
+                warm = float(f[6]) if len(f) > 6 else 0.0
+                rows.append((vs, (float(f[1]), float(f[2]), int(f[3]), float(f[4]), warm),
+                             drift_flux_holdup(vs, BUBBLE_DIAMETER)))
         rows.sort(key=lambda r: r[0])
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, "holdup_curve.csv"), "w") as f:
-        f.write("vs_m_per_s,holdup,holdup_std,samples,delivered_over_requested,drift_flux_holdup\n")
+        f.write("vs_m_per_s,holdup,holdup_std,samples,delivered_over_requested,drift_flux_holdup,warm\n")
         for vs, p, df in rows:
             if p:
-                f.write("%.4f,%.6e,%.6e,%d,%.5f,%.6e\n" % (vs, p[0], p[1], p[2], p[3], df))
+                f.write("%.4f,%.6e,%.6e,%d,%.5f,%.6e,%g\n" % (vs, p[0], p[1], p[2], p[3], df, p[4]))
     print("T2 hold-up over %.1f-%.1f s (%s):" % (a.start, a.time, a.case))
-    print("  v_s (m/s)  hold-up (%)  +- (%)  delivered/requested  drift-flux (%)")
+    print("  v_s (m/s)  hold-up (%)  +- (%)  delivered/requested  drift-flux (%)  start")
     for vs, p, df in rows:
         if p:
-            print("  %9.3f  %11.3f  %6.3f  %19.4f  %14.3f" % (vs, 100 * p[0], 100 * p[1], p[3], 100 * df))
+            print("  %9.3f  %11.3f  %6.3f  %19.4f  %14.3f  %s" % (vs, 100 * p[0], 100 * p[1], p[3], 100 * df,
+                                                              "warm %g" % p[4] if p[4] else "empty"))
         else:
             print("  %9.3f  %11s  %6s  %19s  %14.3f" % (vs, "no run", "", "", 100 * df))
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6, 4))
-    done = [(vs, p) for vs, p, _ in rows if p]
-    if done:
-        ax.errorbar([100 * vs for vs, _ in done], [100 * p[0] for _, p in done],
-                    yerr=[100 * p[1] for _, p in done], fmt="o", capsize=3, label="bubbly (%s)" % a.case)
+    for warm, fmt, label in ((False, "o", "bubbly (%s)" % a.case), (True, "s", "bubbly, warm start")):
+        done = [(vs, p) for vs, p, _ in rows if p and bool(p[4]) == warm]
+        if done:
+            ax.errorbar([100 * vs for vs, _ in done], [100 * p[0] for _, p in done],
+                        yerr=[100 * p[1] for _, p in done], fmt=fmt, capsize=3, label=label)
     fine = [0.002 * k for k in range(1, 26)]
     ax.plot([100 * v for v in fine], [100 * drift_flux_holdup(v, BUBBLE_DIAMETER) for v in fine], "k--",
             label="drift flux, our closures (scripts/drift_flux.py)")
     ax.set_xlabel("superficial gas velocity (cm/s)")
     ax.set_ylabel("integral gas hold-up (%)")
-    ax.set_title("T2: hold-up over %.0f-%.0f s" % (a.start, a.time))
+    # a merged curve holds points of other windows (the CSV does not keep them): no window then
+    ax.set_title("T2: hold-up over %.0f-%.0f s" % (a.start, a.time) if not a.merge else
+                 "T2: integral hold-up (merged: the window of each point in README.md)")
     ax.grid(alpha=0.3)
     ax.legend()
     fig.tight_layout()
