@@ -366,6 +366,15 @@ add_test(NAME coupling_swarm_grow
                  --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/periodic-swarm)
 set_tests_properties(coupling_swarm_grow PROPERTIES LABELS "mpi;regression" TIMEOUT 900)
 
+# the gas flux in the liquid's continuity: a dense swarm (0.3 warm) grows the lagged period-two
+# mode until the flow stops, and runs with [coupling] gas_flux = "implicit", gas accounted, the
+# flow's layout changing nothing
+add_test(NAME coupling_dense_swarm_gas_flux
+         COMMAND ${BUBBLY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/coupling/dense_swarm.py
+                 --flow $<TARGET_FILE:bubbly-flow> --lmp ${BUBBLY_TEST_LAMMPS}
+                 --plugin $<TARGET_FILE:bubblyplugin> --case-dir ${PROJECT_SOURCE_DIR}/cases/periodic-swarm)
+set_tests_properties(coupling_dense_swarm_gas_flux PROPERTIES LABELS "mpi;regression" TIMEOUT 900)
+
 # the column generator: the seed's columns (T1, T2, P1-P3) are what it writes, their numbers are
 # the seed's tables, bad arguments are named, and a small generated column runs and delivers its gas
 add_test(NAME coupling_new_column

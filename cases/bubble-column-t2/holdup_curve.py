@@ -8,6 +8,7 @@ asked for, and plots the curve beside the drift-flux estimate from bubbly's own 
   holdup_curve.py [--case case.toml] [--vs 0.01,0.02,0.03,0.04,0.05] [--time 20] [--from 10]
                   [--layout A:B] [--out DIR] [--report-only] [--merge CSV] [--half-step-from VS]
                   [--warm EPS] [--dense-from VS] [--dense-sparger M,F] [--grow T] [--push N]
+                  [--gas-flux lagged|implicit]
 
   --case         the T2 case file beside this script (case.toml: 5 mm cells; case-10mm.toml)
   --time/--from  run length and the start of the averaging window, s
@@ -42,10 +43,15 @@ asked for, and plots the curve beside the drift-flux estimate from bubbly's own 
   --push         a nozzle owing N bubbles places one per batch however crowded (in.column's push,
                  fix bubble/inject push; default 0, never); the runs go to DIR/...-pushN. Under the
                  4 cm/s column's downflow some nozzles owed hundreds (README.md)
+  --gas-flux     the gas's volume flux in the liquid's continuity ([coupling] gas_flux; default
+                 lagged, seed eq. 3 as written); implicit runs go to DIR/...-fluximplicit. Lagged,
+                 the 5 cm/s column diverged at 3.57 s in a period-two mode of its dense corner
+                 (docs/case-file.md, "Coupled runs")
 Writes DIR/holdup_curve.csv (one row per v_s: hold-up, spread, samples, delivered / requested
 over the whole run, the drift flux, the warm start, delivered / requested over the window, the
 window itself, and the sparger's tries and overlap, the integrator, grow and push as the run's
-LAMMPS log states them: `default` where its input left the fix's default, `?` where unknown) and
+LAMMPS log states them: `default` where its input left the fix's default, `?` where unknown;
+the gas flux as bubbly-flow's log states it) and
 DIR/holdup_curve.png, and prints the table. Its arithmetic is tested on a run made by hand
 (tests/coupling/holdup_curve_report.py).
 """
@@ -70,10 +76,12 @@ BUBBLE_DIAMETER = 0.004  # Table 7, as the case's in.column states it (scripts/b
 # and the run's settings that differ between the points (run_settings)
 Point = collections.namedtuple("Point", "holdup spread samples delivered delivered_window warm start end settings")
 CSV_HEADER = ("vs_m_per_s,holdup,holdup_std,samples,delivered_over_requested,drift_flux_holdup,warm,"
-              "delivered_over_requested_window,window_from_s,window_to_s,tries,overlap,integrator,grow,push")
+              "delivered_over_requested_window,window_from_s,window_to_s,tries,overlap,integrator,grow,push,gas_flux")
 # the settings of a run, as its input gave them to the fixes: (fix style, keyword) per CSV column
 SETTINGS = (("bubble/inject", "tries"), ("bubble/inject", "overlap"), ("bubble/forces", "integrator"),
             ("bubble/couple", "grow"), ("bubble/inject", "push"))
+# and the flow's, from its start-up line in run.log (flow/src/app/main.cpp)
+FLOW_SETTINGS = ("gas_flux",)
 
 
 def column_volume(case_path):
@@ -94,7 +102,9 @@ def run_settings(out):
     """the values of SETTINGS in the run's LAMMPS log: LAMMPS echoes each command before and after
     substituting its variables, so the last echo of a fix without `${` holds what the fix was
     given; `default` for a keyword the input left out (the fix's own default, in its doc), `?` for
-    a run without a log. One tuple of strings, in the order of SETTINGS."""
+    a run without a log; then FLOW_SETTINGS from the newest run.log's `coupling:` line, `lagged`
+    where it has none (bubbly-flow wrote it once gas_flux existed). One tuple of strings, in the
+    order of SETTINGS + FLOW_SETTINGS."""
     given = {}
     # the newest log (a resumed run's settings are those it went on with)
     logs = [p for p in (os.path.join(out, n) for n in ("log.lammps", "log.lammps.before-resume"))
@@ -110,6 +120,14 @@ def run_settings(out):
             continue
         words = given[style]
         values.append(words[words.index(key) + 1] if key in words[:-1] else "default")
+    logs = [p for p in (os.path.join(out, n) for n in ("run.log", "run.log.before-resume")) if os.path.exists(p)]
+    flow = {}
+    for line in open(logs[0], errors="replace") if logs else ():
+        if line.startswith("coupling: "):
+            words = line[len("coupling: "):].replace(",", " ").split()
+            flow = dict(zip(words[::2], words[1::2]))
+            break
+    values += [flow.get(key, "lagged") if logs else "?" for key in FLOW_SETTINGS]
     return tuple(values)
 
 
@@ -155,6 +173,7 @@ def main():
     ap.add_argument("--dense-sparger", default="128,0.05")
     ap.add_argument("--grow", type=float, default=0.0)
     ap.add_argument("--push", type=int, default=0)
+    ap.add_argument("--gas-flux", default="lagged", choices=("lagged", "implicit"))
     a = ap.parse_args()
     if a.grow < 0 or a.push < 0:
         sys.exit("holdup_curve.py: --grow %g --push %d: both must be >= 0 (0: off)" % (a.grow, a.push))
@@ -184,7 +203,8 @@ def main():
         dense = vs >= a.dense_from
         run_dir = os.path.join(out, "vs-%.3f" % vs + ("-warm%.3f" % a.warm if a.warm else "") +
                                ("-dense" if dense else "") + ("-grow%g" % a.grow if a.grow > 0 else "") +
-                               ("-push%d" % a.push if a.push > 0 else ""))
+                               ("-push%d" % a.push if a.push > 0 else "") +
+                               ("-flux%s" % a.gas_flux if a.gas_flux != "lagged" else ""))
         if not a.report_only:
             step, sets = dt, []
             if vs >= a.half_step_from:
@@ -209,6 +229,8 @@ def main():
                 cmd += ["--var", "grow=%g" % a.grow]
             if a.push > 0:
                 cmd += ["--var", "push=%d" % a.push]
+            if a.gas_flux != "lagged":
+                cmd += ["--set", 'coupling.gas_flux="%s"' % a.gas_flux]
             if a.layout:
                 cmd += ["--layout", a.layout]
             print("+ " + " ".join(cmd), flush=True)
@@ -233,7 +255,10 @@ def main():
                 # they lack is not known
                 warm = float(f[6]) if len(f) > 6 else 0.0
                 window, start, end = [float(v) for v in f[7:10]] + [math.nan] * (3 - len(f[7:10]))
-                settings = tuple(f[10:]) + ("?",) * (len(SETTINGS) - len(f[10:]))
+                # a row without gas_flux was written before it existed: lagged
+                lammps = tuple(f[10:10 + len(SETTINGS)])
+                settings = lammps + ("?",) * (len(SETTINGS) - len(lammps)) + \
+                    (tuple(f[10 + len(SETTINGS):]) or ("lagged",) * len(FLOW_SETTINGS))
                 rows.append((vs, Point(float(f[1]), float(f[2]), int(f[3]), float(f[4]), window, warm, start, end,
                                        settings), drift_flux_holdup(vs, BUBBLE_DIAMETER)))
         rows.sort(key=lambda r: r[0])
@@ -247,7 +272,7 @@ def main():
                     ",".join(p.settings)))
     print("T2 hold-up over %.1f-%.1f s (%s):" % (a.start, a.time, a.case))
     print("  v_s (m/s)  hold-up (%)  +- (%)  window (s)  delivered/requested: run  window  drift-flux (%)  start"
-          "      tries overlap integrator grow push")
+          "      tries overlap integrator grow push gas_flux")
     for vs, p, df in rows:
         if p:
             print("  %9.3f  %11.3f  %6.3f  %10s  %25.4f  %6.4f  %14.3f  %-10s %s" % (

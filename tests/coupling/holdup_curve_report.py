@@ -17,7 +17,9 @@ The run (a temporary directory laid out as scripts/bubbly run leaves one that wa
 A run that has not reached the window's end gives no point (and says so). The point's settings
 come from the fixes' commands as LAMMPS echoes them (the echo before the variables' substitution
 skipped, a keyword the input left out read as the fix's default, a fix that is missing as
-unknown); a CSV row of an older file without them reads as unknown.
+unknown), the gas flux from bubbly-flow's `coupling:` line (lagged in a log without it: written
+before gas_flux existed); a CSV row of an older file without them reads as unknown (its gas flux
+as lagged).
 """
 import io
 import math
@@ -81,6 +83,7 @@ def main():
         with open(os.path.join(run, "run.log.before-resume"), "w") as f:
             f.writelines(progress(t, VOLUME * (0.20 + 0.01 * t), round(t / 2.5e-3)) for t in quarter if t <= 6)
         with open(os.path.join(run, "run.log"), "w") as f:
+            f.write("coupling: gas_pressure implicit, gas_flux implicit (docs/case-file.md)\n")
             f.write("restarted from fields/checkpoint_1600.h5 at step 1600, t = 4 s\n")
             f.writelines(progress(t, VOLUME * (0.25 + 0.002 * math.sin(2 * math.pi * t)), round(t / 2.5e-3))
                          for t in quarter if t > 4)
@@ -102,8 +105,14 @@ def main():
         check(abs(p.delivered_window - 0.99) < 1e-5 and abs(p.delivered - 0.995) < 1e-5,
               "delivered / requested: window %.6f (0.99), run %.6f (0.995)" % (p.delivered_window, p.delivered))
         check(p.warm == 0.28 and (p.start, p.end) == (5.0, 10.0), "the point keeps its start and window")
-        check(p.settings == ("128", "0.2", "implicit", "default", "2"),
-              "settings from the echoed fixes: %s (128 0.2 implicit default 2)" % " ".join(p.settings))
+        check(p.settings == ("128", "0.2", "implicit", "default", "2", "implicit"),
+              "settings from the echoed fixes and the flow's log: %s (128 0.2 implicit default 2 implicit)"
+              % " ".join(p.settings))
+        with open(os.path.join(run, "run.log")) as f:  # a flow log from before gas_flux existed
+            lines = f.readlines()
+        with open(os.path.join(run, "run.log"), "w") as f:
+            f.writelines(lines[1:])
+        check(holdup_curve.run_settings(run)[5] == "lagged", "a flow log without the coupling line: lagged")
         with open(os.path.join(run, "log.lammps"), "w") as f:  # a log without fix bubble/forces
             f.write(thermo([t for t in quarter if t >= 4], inserted).replace("bubble/forces", "other"))
         check(holdup_curve.run_settings(run)[2] == "?", "a fix missing from the log: unknown")
@@ -114,7 +123,7 @@ def main():
             code = holdup_curve_main(["--case", "case-10mm.toml", "--vs", "0.02", "--report-only",
                                       "--merge", os.path.join(run, "old.csv"), "--out", run])
         merged = open(os.path.join(run, "holdup_curve.csv")).read().split("\n")[1]
-        check(code == 0 and merged.endswith(",10,20,?,?,?,?,?"), "an older CSV's row merged: %s" % merged)
+        check(code == 0 and merged.endswith(",10,20,?,?,?,?,?,lagged"), "an older CSV's row merged: %s" % merged)
         with redirect_stdout(io.StringIO()) as said:
             early = holdup_curve.point(run, VS, VOLUME, AREA, 10.0, 20.0)
         check(early is None and "reaches t = 10 s of 20 s" in said.getvalue(),

@@ -20,7 +20,6 @@ once (grow 0) and once growing over 12.5 ms (about the 1 / 60 s between two bubb
   - an input asking for grow without the birth times (in.column without its fix property/atom)
     ends both programs with the message naming the fix to define.
 """
-import argparse
 import math
 import os
 import re
@@ -28,7 +27,7 @@ import subprocess
 import sys
 import tempfile
 
-from t1_runs import ENV, launch_command, program_arguments
+from t1_runs import ENV, case_arguments, launch_command
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "scripts"))
@@ -43,10 +42,7 @@ WINDOW = (0.5, 1.5)
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    program_arguments(ap)
-    args = ap.parse_args()
-    case = os.path.join(os.path.abspath(args.case_dir), "case.toml")
+    args, case = case_arguments()
     vb = math.pi / 6 * DIAMETER ** 3
     rate = VS * AREA / vb
     checks, rise = [], {}

@@ -1,5 +1,6 @@
 """Shared by the coupled tests of the T1 column (cases/bubble-column-t1, 10 mm cells): the
 programs' arguments, the mpirun command of one coupled run, and the final state a run leaves."""
+import argparse
 import os
 import subprocess
 import sys
@@ -20,6 +21,14 @@ def program_arguments(ap):
     ap.add_argument("--lmp", required=True)
     ap.add_argument("--plugin", required=True)
     ap.add_argument("--case-dir", required=True)
+
+
+def case_arguments(case_file="case.toml"):
+    """the parsed program_arguments and the path of case_file in --case-dir"""
+    ap = argparse.ArgumentParser()
+    program_arguments(ap)
+    args = ap.parse_args()
+    return args, os.path.join(os.path.abspath(args.case_dir), case_file)
 
 
 def launch_command(args, case_file, work, layout="1:1", steps=None, sets=(), variables=(), resume=False,

@@ -110,6 +110,22 @@ TEST(CaseFile, UnknownChoiceListsTheValidOnes) {
       << m;
 }
 
+TEST(CaseFile, ImplicitGasFluxNeedsTheImplicitGasPressure) {
+  const std::string bad =
+      error_of("flux.toml", std::string(kGood) + "\n[coupling]\ngas_flux = \"implicitly\"\n");
+  EXPECT_NE(bad.find("flux.toml:13: [coupling] gas_flux: 'implicitly' is not a valid choice; "
+                     "valid choices: lagged, implicit"),
+            std::string::npos)
+      << bad;
+  const std::string lagged = error_of(
+      "flux-lagged.toml", std::string(kGood) + "\n[coupling]\ngas_pressure = \"lagged\"\n"
+                                              "gas_flux = \"implicit\"\n");
+  EXPECT_NE(lagged.find("[coupling] gas_flux: \"implicit\" needs [coupling] gas_pressure = "
+                        "\"implicit\""),
+            std::string::npos)
+      << lagged;
+}
+
 TEST(CaseFile, WallMovingAlongItsNormalIsRejected) {
   const std::string m = error_of(
       "normal.toml", std::string(kGood) + "\n[boundary]\nx_lo_velocity = [1.0, 0.0, 0.0]\n");

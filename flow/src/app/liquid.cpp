@@ -37,6 +37,7 @@ FlowSettings flow_settings(const Case &c, bool coupled) {
   fs.boundaries = c.boundaries;
   fs.mixture_pressure = coupled && !c.selftest.enabled && c.solver.scheme == "projection" &&
                         c.coupling.gas_pressure == "implicit";
+  fs.implicit_gas_flux = fs.mixture_pressure && c.coupling.gas_flux == "implicit";
   return fs;
 }
 

@@ -86,6 +86,9 @@ int run(int argc, char **argv, MPI_Comm local, bool coupled) {
   std::unique_ptr<flow::FieldWriter> writer;
   if (c.solver.scheme != "none") {
     if (rank == 0) flow::print_open_boundaries(c);
+    if (rank == 0 && coupled && !c.selftest.enabled)
+      std::printf("coupling: gas_pressure %s, gas_flux %s (docs/case-file.md, \"Coupled runs\")\n",
+                  c.coupling.gas_pressure.c_str(), c.coupling.gas_flux.c_str());
     r.solver = std::make_unique<flow::FlowSolver>(local, boxes, flow::flow_settings(c, coupled));
     flow::set_initial_velocity(c, *r.solver);
     writer = std::make_unique<flow::FieldWriter>(local, c.output.directory, c.grid.cells,

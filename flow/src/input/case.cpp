@@ -454,6 +454,15 @@ Case read_case(const std::string &path, const std::vector<std::string> &override
             "\"implicit\" needs [solver] scheme = \"projection\"; SIMPLE takes \"lagged\" "
             "with [coupling] min_liquid_fraction >= 0.5");
   const bool lagged = c.coupling.gas_pressure == "lagged";
+  c.coupling.gas_flux = in.choice(
+      "coupling", "gas_flux", "lagged", {"lagged", "implicit"},
+      "the gas's volume flux in the liquid's continuity: as the bubbles last moved, or also "
+      "with this flow step's change of the liquid velocity");
+  if (lagged && c.coupling.gas_flux == "implicit")
+    in.fail("coupling", "gas_flux",
+            "\"implicit\" needs [coupling] gas_pressure = \"implicit\" (and [solver] scheme = "
+            "\"projection\"): the gas moves with the liquid's increment only where the liquid "
+            "takes the whole pressure increment");
   c.coupling.min_liquid_fraction =
       in.real("coupling", "min_liquid_fraction", lagged ? 0.55 : 0.0, Bounds{0.0, 1.0, false},
               "the bubbles' liquid fraction is kept at or above this (dense-region guard; it "

@@ -82,6 +82,14 @@ struct Case {
     // with weight 1 in the projection, stable at any gas fraction) or "lagged" (through the
     // bubbles' reaction one flow step later, seed eq. 4 as written; SIMPLE's only choice)
     std::string gas_pressure = "implicit";
+    // the gas's volume flux in the liquid's continuity: "lagged" (the bubbles' last steps as
+    // they moved, d eps/dt of seed eq. 3 as written) or "implicit" (the gas also moves with
+    // this flow step's change of the liquid velocity, as drag-bound bubbles do over the next
+    // bubble steps). Lagged, the liquid's displacement flow of step n + 1 answers the gas
+    // motion of step n: a period-two mode that grows once eps_g / eps_l times the bubbles'
+    // response passes 1 (0.5 with BDF2's d eps/dt); "implicit" needs gas_pressure = "implicit"
+    // (docs/case-file.md, "Coupled runs").
+    std::string gas_flux = "lagged";
     // dense-region guard, needed with "lagged" only (default 0.55 there, 0 = off otherwise):
     // eps_l from the bubbles is kept at or above this. The lagged reaction of light bubbles is
     // about -eps_g grad p^n, so against the implicit -eps_l grad p^{n+1} a pressure oscillation

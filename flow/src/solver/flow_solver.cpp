@@ -33,6 +33,16 @@ FlowSolver::FlowSolver(MPI_Comm comm, const std::vector<IndexBox> &boxes, const 
   div_ = Field(l, 0.0);
   for (Field *f : {&flux_conv_, &flux_stress_, &diff_sum_}) *f = Field(l, 0.0);
   for (auto &f : outlet_state_) f = Field(l, 0.0);
+  if (s.implicit_gas_flux)
+    for (int c = 0; c < 3; ++c) {
+      const std::size_t cc = std::size_t(c);
+      inner_face_[cc] = Field(l, 0.0);
+      flux_weight_[cc] = Field(l, 1.0);
+      coupler::for_each_cell(l.box, [&](int i, int j, int k) {
+        const int idx = std::array<int, 3>{i, j, k}[cc];
+        if (s.boundaries.periodic(c) || (idx > 0 && idx < s.cells[cc])) inner_face_[cc](i, j, k) = 1;
+      });
+    }
   for (int d = 0; d < 3; ++d)
     for (int side = 0; side < 2; ++side) {
       const BoundaryType t = s.boundaries.face[std::size_t(d)][std::size_t(side)].type;
@@ -126,9 +136,37 @@ double FlowSolver::mass_residual_at(std::ptrdiff_t o) const {
   const double deps_dt =
       bdf2_ ? (3.0 * e[o] - 4.0 * eps_old_.data()[o] + eps_older_.data()[o]) / (2.0 * s_.dt)
             : (e[o] - eps_old_.data()[o]) / s_.dt;
-  return deps_dt + (ef(o + 1, 1) * u[o + 1] - ef(o, 1) * u[o]) / h[0] +
-         (ef(o + sy, sy) * v[o + sy] - ef(o, sy) * v[o]) / h[1] +
-         (ef(o + sz, sz) * w[o + sz] - ef(o, sz) * w[o]) / h[2];
+  double r = deps_dt + (ef(o + 1, 1) * u[o + 1] - ef(o, 1) * u[o]) / h[0] +
+             (ef(o + sy, sy) * v[o + sy] - ef(o, sy) * v[o]) / h[1] +
+             (ef(o + sz, sz) * w[o + sz] - ef(o, sz) * w[o]) / h[2];
+  if (s_.implicit_gas_flux) {
+    // the gas's share of the velocity change since u^n, on inner faces (FlowSettings)
+    const double *up = u_prev_.data(), *vp = v_prev_.data(), *wp = w_prev_.data();
+    auto g = [&](int c, const double *q, const double *qp, std::ptrdiff_t f, std::ptrdiff_t s) {
+      return inner_face_[std::size_t(c)].data()[f] * (1.0 - ef(f, s)) * (q[f] - qp[f]);
+    };
+    r += gas_flux_share() * ((g(0, u, up, o + 1, 1) - g(0, u, up, o, 1)) / h[0] +
+                             (g(1, v, vp, o + sy, sy) - g(1, v, vp, o, sy)) / h[1] +
+                             (g(2, w, wp, o + sz, sz) - g(2, w, wp, o, sz)) / h[2]);
+  }
+  return r;
+}
+
+void FlowSolver::set_gas_flux_weights() {
+  const Padded &L = halo_.layout();
+  const double b = gas_flux_share();
+  const double *e = eps_.data();
+  for (int c = 0; c < 3; ++c) {
+    const std::size_t cc = std::size_t(c);
+    const std::ptrdiff_t sc = L.stride(c);
+    const double *m = inner_face_[cc].data();
+    double *wf = flux_weight_[cc].data();
+    for (std::ptrdiff_t o = sc; o < std::ptrdiff_t(L.size()); ++o) {
+      const double ef = 0.5 * (e[o] + e[o - sc]);
+      wf[o] = 1.0 + b * m[o] * (1.0 - ef) / ef;
+    }
+  }
+  flux_weight_share_ = b;
 }
 
 const std::vector<std::ptrdiff_t> &FlowSolver::unknown_faces(int comp) {

@@ -45,6 +45,11 @@ struct FlowSettings {
   // would hand it one flow step late; stable at any gas fraction (docs/case-file.md,
   // "Coupled runs"). Coupled runs turn it on ([coupling] gas_pressure = "implicit").
   bool mixture_pressure = false;
+  // with mixture_pressure only: the gas's volume flux in continuity also moves with the step's
+  // change of the liquid velocity, d eps_l/dt + div(eps_f u) + b div((1 - eps_f)(u - u^n)) = 0
+  // on the inner faces, b the BDF weight of the newest level ([coupling] gas_flux = "implicit",
+  // docs/case-file.md, "Coupled runs")
+  bool implicit_gas_flux = false;
   std::string pressure_preconditioner = "multigrid";  // multigrid | amg
   std::string pressure_solver = "cg";                 // cg | gmres
   Boundaries boundaries;
@@ -173,6 +178,11 @@ class FlowSolver {
   // phi_ with its halos and ghosts filled; the solver's iterations and residual go to rep.
   void solve_pressure(StepReport &rep);
   void viscosity_and_divergence();
+  // implicit_gas_flux: the BDF weight b of the newest gas fraction (1, then 3/2), and the
+  // pressure operator's face weights 1 + b m_f (1 - eps_f) / eps_f from eps_ (halo filled) into
+  // flux_weight_, m_f = 1 on inner (and periodic) faces, 0 on the domain's boundary faces
+  double gas_flux_share() const { return bdf2_ ? 1.5 : 1.0; }
+  void set_gas_flux_weights();
   void refresh_liquid_fraction();
 
   MPI_Comm comm_;
@@ -190,6 +200,10 @@ class FlowSolver {
   Field ru_, rv_, rw_, ru_old_, rv_old_, rw_old_;
   std::array<Field, 3> force_;
   Field u_prev_, v_prev_, w_prev_;     // u^n, for the steady-state measure
+  // implicit_gas_flux: m_f by component (1 on inner and periodic faces), the face weights of
+  // the pressure operator, and the share b they were made with (0: not yet)
+  std::array<Field, 3> inner_face_, flux_weight_;
+  double flux_weight_share_ = 0;
   // momentum_rhs's scratch: the convective and viscous fluxes at the low flux faces along one
   // axis, and the viscous sum of a component
   Field flux_conv_, flux_stress_, diff_sum_;

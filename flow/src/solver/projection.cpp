@@ -32,7 +32,19 @@ void ProjectionScheme::advance(StepReport &rep) {
     if (f_.eps_(i, j, k) != f_.eps_old_(i, j, k)) changed = 1;
   });
   MPI_Allreduce(MPI_IN_PLACE, &changed, 1, MPI_INT, MPI_MAX, f_.comm_);
-  if (f_.s_.mixture_pressure) {
+  if (f_.s_.implicit_gas_flux) {
+    // the gas moves with the liquid's increment: weights 1 + b m_f (1 - eps_f) / eps_f
+    if (changed || !f_.weights_current_ || f_.flux_weight_share_ != f_.gas_flux_share()) {
+      f_.set_gas_flux_weights();
+      f_.pressure_->set_face_weights(
+          {&f_.flux_weight_[0], &f_.flux_weight_[1], &f_.flux_weight_[2]});
+      f_.weights_current_ = true;
+    }
+    // u^n on every face, halos included (they hold u^n since the last step's refresh)
+    f_.u_prev_ = f_.u_;
+    f_.v_prev_ = f_.v_;
+    f_.w_prev_ = f_.w_;
+  } else if (f_.s_.mixture_pressure) {
     // the mixture's weight 1 on every face: the operator does not change with eps_l
     if (!f_.weights_current_) {
       Field ones(f_.halo_.layout(), 1.0);
@@ -82,7 +94,10 @@ void ProjectionScheme::advance(StepReport &rep) {
   // as written; w_f = 1 (mixture_pressure) lets the liquid take the gas's share
   // (1 - eps_f) grad(p^{n+1} - p^n) of the increment now rather than through the bubbles'
   // reaction of the next step: the same steady state, and a pressure mode no longer grows by
-  // eps_g / eps_l per step (it decays as sqrt(eps_g), docs/case-file.md)
+  // eps_g / eps_l per step (it decays as sqrt(eps_g), docs/case-file.md). implicit_gas_flux
+  // adds b div((1 - eps_f)(u - u^n)) to the residual (mass_residual_at) and w_f becomes
+  // 1 + b m_f (1 - eps_f) / eps_f: the gas moves with the step's velocity change, which the
+  // lagged d eps/dt answers one step late (a period-two mode above eps_g / eps_l ~ 0.5)
   coupler::for_each_row(own, [&](int j, int k) {
     const std::ptrdiff_t row = std::ptrdiff_t(L.index(own.lo[0], j, k));
     double *rhs = f_.rhs_.data();
