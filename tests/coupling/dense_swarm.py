@@ -16,6 +16,10 @@ a progress line every flow step, on 1:1:
     the flow's gas volume is what the bubbles deposited to round-off; the bubbles inserted and
     those the nozzles still owe make v_s A t / V_b within one per nozzle (the dense swarm over the
     nozzles leaves 1.6 % owed at 1 s: the sparger's debt, fix bubble/inject push);
+  - implicit, 50 steps and then resumed from their checkpoint pair to step 100: every bubble and
+    the liquid in every cell bit for bit those of 100 steps straight (the flux weights and u^n
+    are rebuilt from the restored state; the thermo's sums over the bubbles may differ in their
+    last digit, the atoms being in another order after a restart);
   - implicit on 2:1 flow ranks: the same run as 1:1 for 100 flow steps (the liquid is
     deterministic; LAMMPS on one rank draws the same numbers), the thermo rows equal to 1e-10 of
     max(|value|, 1e-3) (7.7e-14 when written).
@@ -27,7 +31,7 @@ import subprocess
 import sys
 import tempfile
 
-from t1_runs import ENV, case_arguments, launch_command
+from t1_runs import ENV, case_arguments, compare_final, final_state, launch_command
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "scripts"))
@@ -36,6 +40,7 @@ from column_report import thermo  # noqa: E402
 VS, AREA = 0.05, 0.06 * 0.06  # cases/periodic-swarm: 0.06 x 0.06 m of nozzles
 DIAMETER = 0.004
 NOZZLES = 36
+RESUME_AT = 50  # the implicit run's checkpoint, resumed to twice that
 DT = 0.0025
 VARIABLES = ["vs=%g" % VS, "warm=0.3", "warm_velocity=0.13", "integrator=implicit", "tries=128",
              "overlap=0.2"]
@@ -43,14 +48,17 @@ PROGRESS = re.compile(r"^step (\d+)/\d+\s+t = (\S+) s .* du/dt (\S+) .* gas (\S+
                       re.M)
 
 
-def run(args, case, work, name, gas_flux, steps, layout="1:1"):
+def run(args, case, work, name, gas_flux, steps, layout="1:1", checkpoint_every=0, resume=False):
     out = os.path.join(work, name)
-    os.makedirs(out)
+    os.makedirs(out, exist_ok=resume)
+    # a checkpointing run also writes its fields and bubbles at 2 checkpoint_every (the end of the
+    # split runs below)
+    every = 2 * checkpoint_every if checkpoint_every else 100000
     cmd = launch_command(args, case, out, layout, steps=steps,
                          sets=["time.dt=%g" % DT, "coupling.substeps=5", "output.progress_every=1",
-                               "output.every=100000", "output.checkpoint_every=0",
+                               "output.every=%d" % every, "output.checkpoint_every=%d" % checkpoint_every,
                                'coupling.gas_flux="%s"' % gas_flux],
-                         variables=VARIABLES)
+                         variables=VARIABLES + (["dump=1"] if checkpoint_every else []), resume=resume)
     p = subprocess.run(cmd, env=ENV, cwd=out, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                        timeout=900)
     log = open(os.path.join(out, "run.log")).read()
@@ -97,6 +105,21 @@ def main():
         check(abs(last["f_sparger[1]"] + last["f_sparger[5]"] - requested) <= NOZZLES,
               "implicit: %d bubbles inserted and %d owed in %.3f s against v_s A t / V_b = %.1f"
               % (last["f_sparger[1]"], last["f_sparger[5]"], last["Time"], requested))
+
+        # 2 RESUME_AT steps straight, and RESUME_AT then resumed from that pair to 2 RESUME_AT (the
+        # straight run writes the checkpoint too: LAMMPS re-neighbours where it writes one)
+        for name, steps, resume in (("straight", 2 * RESUME_AT, False), ("split", RESUME_AT, False),
+                                    ("split", 2 * RESUME_AT, True)):
+            p, log, _, _, cmd = run(args, case, work, name, "implicit", steps, checkpoint_every=RESUME_AT,
+                                    resume=resume)
+            if p.returncode != 0:
+                print(p.stdout[-3000:])
+                sys.exit("the %s run failed: %s" % (name, " ".join(cmd)))
+        bubbles, fields = final_state(os.path.join(work, "split"), 2 * RESUME_AT)
+        ref_bubbles, ref_fields = final_state(os.path.join(work, "straight"), 2 * RESUME_AT)
+        check(compare_final(bubbles, fields, ref_bubbles, ref_fields,
+                            "implicit, after %d flow steps, resumed at step %d" % (2 * RESUME_AT, RESUME_AT)),
+              "implicit, resumed: the straight run's state")
 
         first = [r for r in rows if r["Time"] <= 100 * DT + 1e-9]
         p, log, lines2, out2, cmd = run(args, case, work, "implicit-2-1", "implicit", 100, layout="2:1")
