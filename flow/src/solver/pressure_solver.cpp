@@ -382,17 +382,24 @@ PressureSolver::PressureSolver(MPI_Comm comm, HaloExchange &halo, const Boundari
 
 PressureSolver::~PressureSolver() = default;
 
+// The native CG solves with the multigrid's own operator, never with A: only the multigrid's
+// weights are refreshed then (Tpetra's refill and fillComplete cost more than the solve when the
+// weights change every flow step, [coupling] gas_flux = "implicit").
 void PressureSolver::set_liquid_fraction(const Field &eps) {
   auto &m = *impl_;
-  m.A->resumeFill();
-  m.assemble(eps, /*insert=*/false);
+  if (!m.native) {
+    m.A->resumeFill();
+    m.assemble(eps, /*insert=*/false);
+  }
   m.refresh_preconditioner(eps);
 }
 
 void PressureSolver::set_face_weights(const std::array<const Field *, 3> &w) {
   auto &m = *impl_;
-  m.A->resumeFill();
-  m.assemble(*w[0], /*insert=*/false, &w);
+  if (!m.native) {
+    m.A->resumeFill();
+    m.assemble(*w[0], /*insert=*/false, &w);
+  }
   m.refresh_preconditioner(*w[0], &w);
 }
 
