@@ -3,7 +3,8 @@
 # exchange, for several launch layouts (flow ranks : LAMMPS ranks; when A + B exceeds the cores
 # the programs take turns, the waiting one sleeping in the coupler).
 # Usage: bench/column.sh [small|full] [flow steps] [layouts...]   e.g. bench/column.sh small 300 1:1 2:2 1:2
-# PLUGIN=path/to/bubblyplugin.so runs another build's plugin (an A/B comparison in one sitting).
+# PLUGIN=path/to/bubblyplugin.so runs another build's plugin (an A/B comparison in one sitting);
+# SETS='section.key=value ...' adds case overrides (e.g. SETS='coupling.gas_flux="implicit"').
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/build.sh" >/dev/null 2>&1
@@ -11,6 +12,8 @@ size="${1:-small}"
 steps="${2:-300}"
 shift 2 || true
 layouts=("$@")
+sets=()
+for s in ${SETS:-}; do sets+=(--set "$s"); done
 [ "${#layouts[@]}" -gt 0 ] || layouts=(1:1 2:2 1:2 2:1)
 case "$size" in
   small) toml="$root/cases/bubble-column-t1/case-10mm.toml" ;;
@@ -26,7 +29,7 @@ printf "%-6s %8s | %8s %8s %8s %8s | %8s %8s %8s %8s | %7s\n" layout wall flow: 
 for layout in "${layouts[@]}"; do
   start=$(date +%s.%N)
   "$root/scripts/bubbly" run "$toml" --layout "$layout" --steps "$steps" --out "$work" --no-build --no-post \
-    ${PLUGIN:+--plugin "$PLUGIN"} \
+    ${PLUGIN:+--plugin "$PLUGIN"} ${sets[@]+"${sets[@]}"} \
     --quiet --set output.every=0 --set output.checkpoint_every=0 --set output.average_from=-1 \
     --set "output.progress_every=$steps" >/dev/null
   end=$(date +%s.%N)
