@@ -9,7 +9,7 @@ a progress line every flow step, on 1:1:
   - gas_flux = "lagged" (seed eq. 3 as written): the flow stops with "the flow diverged" before
     1.5 s, its largest |du/dt| growing by more than 1.25 at each of its last five steps: the
     period-two mode of the lagged displacement flow (docs/case-file.md, "Coupled runs"; measured
-    when written: at step 308, 0.77 s, 1.41-1.45 per step, the largest gas fraction 0.44-0.49);
+    when written: at step 308, 0.77 s, 1.33-1.45 per step, the largest gas fraction 0.44-0.49);
   - gas_flux = "implicit", 1 s: the largest |du/dt| stays below 150 m/s^2 at every step (the
     batches' displacement impulses: 42-81 per 25 steps when written, 50-105 in the lagged run
     before its mode grew) while the largest gas fraction passes 0.45, where the lagged run grew;
