@@ -98,6 +98,15 @@ def holdup_series(out, volume):
     return [(t, gas / volume) for t, gas in progress_series(out)]
 
 
+def newest_log(out, name):
+    """out/name, or the log a resume moved aside (name.before-resume) when that is all there is;
+    None without either (a resumed run's settings are those it went on with)"""
+    for path in (os.path.join(out, name), os.path.join(out, name + ".before-resume")):
+        if os.path.exists(path):
+            return path
+    return None
+
+
 def run_settings(out):
     """the values of SETTINGS in the run's LAMMPS log: LAMMPS echoes each command before and after
     substituting its variables, so the last echo of a fix without `${` holds what the fix was
@@ -106,10 +115,8 @@ def run_settings(out):
     where it has none (bubbly-flow wrote it once gas_flux existed). One tuple of strings, in the
     order of SETTINGS + FLOW_SETTINGS."""
     given = {}
-    # the newest log (a resumed run's settings are those it went on with)
-    logs = [p for p in (os.path.join(out, n) for n in ("log.lammps", "log.lammps.before-resume"))
-            if os.path.exists(p)]
-    for line in open(logs[0], errors="replace") if logs else ():
+    lammps = newest_log(out, "log.lammps")
+    for line in open(lammps, errors="replace") if lammps else ():
         words = line.split()
         if len(words) > 3 and words[0] == "fix" and "${" not in line:
             given[words[3]] = words[4:]
@@ -120,14 +127,14 @@ def run_settings(out):
             continue
         words = given[style]
         values.append(words[words.index(key) + 1] if key in words[:-1] else "default")
-    logs = [p for p in (os.path.join(out, n) for n in ("run.log", "run.log.before-resume")) if os.path.exists(p)]
+    flow_log = newest_log(out, "run.log")
     flow = {}
-    for line in open(logs[0], errors="replace") if logs else ():
+    for line in open(flow_log, errors="replace") if flow_log else ():
         if line.startswith("coupling: "):
             words = line[len("coupling: "):].replace(",", " ").split()
             flow = dict(zip(words[::2], words[1::2]))
             break
-    values += [flow.get(key, "lagged") if logs else "?" for key in FLOW_SETTINGS]
+    values += [flow.get(key, "lagged") if flow_log else "?" for key in FLOW_SETTINGS]
     return tuple(values)
 
 
