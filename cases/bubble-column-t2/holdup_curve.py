@@ -8,7 +8,7 @@ asked for, and plots the curve beside the drift-flux estimate from bubbly's own 
   holdup_curve.py [--case case.toml] [--vs 0.01,0.02,0.03,0.04,0.05] [--time 20] [--from 10]
                   [--layout A:B] [--out DIR] [--report-only] [--merge CSV] [--half-step-from VS]
                   [--warm EPS] [--dense-from VS] [--dense-sparger M,F] [--grow T] [--push N]
-                  [--gas-flux lagged|implicit]
+                  [--gas-flux auto|lagged|implicit]
 
   --case         the T2 case file beside this script (case.toml: 5 mm cells; case-10mm.toml)
   --time/--from  run length and the start of the averaging window, s
@@ -43,10 +43,13 @@ asked for, and plots the curve beside the drift-flux estimate from bubbly's own 
   --push         a nozzle owing N bubbles places one per batch however crowded (in.column's push,
                  fix bubble/inject push; default 0, never); the runs go to DIR/...-pushN. Under the
                  4 cm/s column's downflow some nozzles owed hundreds (README.md)
-  --gas-flux     the gas's volume flux in the liquid's continuity ([coupling] gas_flux; default
-                 lagged, seed eq. 3 as written); implicit runs go to DIR/...-fluximplicit. Lagged,
-                 the 5 cm/s column diverged at 3.57 s in a period-two mode of its dense corner
-                 (docs/case-file.md, "Coupled runs")
+  --gas-flux     the gas's volume flux in the liquid's continuity ([coupling] gas_flux): lagged
+                 (seed eq. 3 as written), implicit, or auto (the default): implicit at the dense
+                 runs' v_s (--dense-from and above), lagged below; implicit runs go to
+                 DIR/...-fluximplicit. Lagged, the 5 cm/s column diverged at 3.57 s in a
+                 period-two mode of its dense corner (docs/case-file.md, "Coupled runs"); on T1
+                 and the periodic swarm the two give the same statistics (their READMEs). The
+                 4 cm/s point of results/ ran lagged (--gas-flux lagged repeats it)
 Writes DIR/holdup_curve.csv (one row per v_s: hold-up, spread, samples, delivered / requested
 over the whole run, the drift flux, the warm start, delivered / requested over the window, the
 window itself, and the sparger's tries and overlap, the integrator, grow and push as the run's
@@ -180,7 +183,7 @@ def main():
     ap.add_argument("--dense-sparger", default="128,0.05")
     ap.add_argument("--grow", type=float, default=0.0)
     ap.add_argument("--push", type=int, default=0)
-    ap.add_argument("--gas-flux", default="lagged", choices=("lagged", "implicit"))
+    ap.add_argument("--gas-flux", default="auto", choices=("auto", "lagged", "implicit"))
     a = ap.parse_args()
     if a.grow < 0 or a.push < 0:
         sys.exit("holdup_curve.py: --grow %g --push %d: both must be >= 0 (0: off)" % (a.grow, a.push))
@@ -208,10 +211,11 @@ def main():
     rows = []
     for vs in speeds:
         dense = vs >= a.dense_from
+        gas_flux = a.gas_flux if a.gas_flux != "auto" else ("implicit" if dense else "lagged")
         run_dir = os.path.join(out, "vs-%.3f" % vs + ("-warm%.3f" % a.warm if a.warm else "") +
                                ("-dense" if dense else "") + ("-grow%g" % a.grow if a.grow > 0 else "") +
                                ("-push%d" % a.push if a.push > 0 else "") +
-                               ("-flux%s" % a.gas_flux if a.gas_flux != "lagged" else ""))
+                               ("-flux%s" % gas_flux if gas_flux != "lagged" else ""))
         if not a.report_only:
             step, sets = dt, []
             if vs >= a.half_step_from:
@@ -231,13 +235,13 @@ def main():
                 cmd += ["--var", "tries=%d" % tries, "--var", "overlap=%g" % overlap,
                         "--var", "integrator=implicit"]
                 print("v_s = %g m/s >= --dense-from %g: the sparger takes %d candidates, an overlap of at "
-                      "most %g; the drag implicit" % (vs, a.dense_from, tries, overlap))
+                      "most %g; the drag implicit; the gas flux %s" % (vs, a.dense_from, tries, overlap, gas_flux))
             if a.grow > 0:
                 cmd += ["--var", "grow=%g" % a.grow]
             if a.push > 0:
                 cmd += ["--var", "push=%d" % a.push]
-            if a.gas_flux != "lagged":
-                cmd += ["--set", 'coupling.gas_flux="%s"' % a.gas_flux]
+            if gas_flux != "lagged":
+                cmd += ["--set", 'coupling.gas_flux="%s"' % gas_flux]
             if a.layout:
                 cmd += ["--layout", a.layout]
             print("+ " + " ".join(cmd), flush=True)
