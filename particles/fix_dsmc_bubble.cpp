@@ -193,6 +193,9 @@ void FixDSMCBubble::end_of_step() {
   // the work of the step: the pairs in this rank's scopes (the density the proposals draw on)
   timer_.count(double(scope_partners_.size()));
   int mine = count_substeps(), rounds = 1;
+  busy_.clear();
+  for (std::size_t s = 0; s < scopes_.size(); ++s)
+    if (scopes_[s].substeps > 1) busy_.push_back(int(s));
   if (nearest_on() || boundary_nearest_) find_nearest();
   comm_timer_.start();
   MPI_Allreduce(&mine, &rounds, 1, MPI_INT, MPI_MAX, world);
@@ -580,6 +583,9 @@ void FixDSMCBubble::propose(int round, int rounds) {
   // a block has several of these loads in flight. The staged pick is made whenever the bound
   // passes with the largest acceptance of the block's start, a superset of those the exact test
   // in order reaches (that largest value only grows): the same proposals, in the same order.
+  // Before the last round only the scopes of several sub-steps can propose (busy_): where one
+  // fast bubble sets many rounds, sweeping every scope in each was most of a dense column's
+  // DSMC time. The same scopes in the same order propose either way.
   constexpr std::size_t kBlock = 16;
   struct Staged {
     r123::Philox4x32::ctr_type r;
@@ -588,10 +594,13 @@ void FixDSMCBubble::propose(int round, int rounds) {
   };
   Staged staged[kBlock];
   std::size_t staged_scope[kBlock];
-  for (std::size_t s0 = 0; s0 < scopes_.size(); s0 += kBlock) {
-    const std::size_t s1 = std::min(scopes_.size(), s0 + kBlock);
+  const bool few = round + 1 < rounds;
+  const std::size_t count = few ? busy_.size() : scopes_.size();
+  for (std::size_t s0 = 0; s0 < count; s0 += kBlock) {
+    const std::size_t s1 = std::min(count, s0 + kBlock);
     std::size_t m = 0;
-    for (std::size_t s = s0; s < s1; ++s) {
+    for (std::size_t q = s0; q < s1; ++q) {
+      const std::size_t s = few ? std::size_t(busy_[q]) : q;
       const auto &sc = scopes_[s];
       // bubble i spreads its n_i sub-steps evenly over the rounds of this step
       // (every bubble proposes in a step of one round)

@@ -122,6 +122,9 @@ class FixDSMCBubble : public Fix {
   using Big = std::vector<T, bubbly::dsmc::HugePageAllocator<T>>;
   Big<Scope> scopes_;
   bigint scopes_step_ = -1;  // last step the scopes were used (-1: never built)
+  // the scopes of more than one sub-step this step, in order: the only ones that propose in a
+  // round before the last (a scope of one sub-step proposes in the last round alone)
+  std::vector<int> busy_;
   Big<int> scope_partners_;
   // per scope, the partners (indices into scope_partners_) closer than r_i + r_max + skin at the
   // rebuild: the only ones that can overlap i before the next one (each bubble moves less than

@@ -310,6 +310,11 @@ def main():
         if p and (p.start, p.end) != (a.start, a.time):
             ax.annotate("%s s" % ("%g-%g" % (p.start, p.end) if p.start == p.start else "window ?"),
                         (100 * vs, 100 * p.holdup), textcoords="offset points", xytext=(6, -10), fontsize=8)
+    # and the points whose gas flux was implicit (the dense ones, --gas-flux auto)
+    for vs, p, _ in rows:
+        if p and p.settings[-1] == "implicit":
+            ax.annotate("gas flux implicit", (100 * vs, 100 * p.holdup), textcoords="offset points",
+                        xytext=(-40, 10), fontsize=8)
     ax.set_title("T2: integral hold-up over %g-%g s" % (a.start, a.time) +
                  (" (other windows marked)" if any(p and (p.start, p.end) != (a.start, a.time)
                                                    for _, p, _ in rows) else ""))
