@@ -203,7 +203,7 @@ void FixDSMCBubble::end_of_step() {
   max_substeps_met_ = std::max(max_substeps_met_, double(rounds));
   for (int round = 0; round < rounds; ++round) {
     // collisions of the earlier rounds may have sped bubbles up
-    fastest_ = round == 0 ? fastest_ : fastest_speed();
+    if (round > 0) fastest_ = fastest_stale_ ? fastest_speed() : std::sqrt(fastest2_);
     propose(round, rounds);
     resolve(round, rounds);
   }
@@ -400,13 +400,14 @@ void FixDSMCBubble::build_scopes() {
   }
 }
 
-double FixDSMCBubble::fastest_speed() const {
+double FixDSMCBubble::fastest_speed() {
   // of every local and ghost bubble: a bound of |v_i - v_j| for the proposals of a round
   double **v = atom->v;
   double vmax2 = 0;
   const int nall = atom->nlocal + atom->nghost;
-  for (int q = 0; q < nall; ++q)
-    vmax2 = std::max(vmax2, v[q][0] * v[q][0] + v[q][1] * v[q][1] + v[q][2] * v[q][2]);
+  for (int q = 0; q < nall; ++q) vmax2 = std::max(vmax2, speed2(v[q]));
+  fastest2_ = vmax2;
+  fastest_stale_ = false;
   return std::sqrt(vmax2);
 }
 
@@ -780,11 +781,15 @@ void FixDSMCBubble::resolve(int round, int rounds) {
       bubbly::dsmc::hard_sphere_impulse(rmass[p.i], rmass[p.j],
                                         pair_->restitution(type[p.i], type[p.j]), p.n, v[p.i],
                                         v[p.j], dvi, dvj);
+      const double old_i2 = speed2(v[p.i]);
       for (int d = 0; d < 3; ++d) v[p.i][d] += dvi[d];
+      velocity_changed(old_i2, v[p.i]);
       if (shift_ != 0)
         for (int d = 0; d < 3; ++d) x[p.i][d] += dvi[d] * shift_;
       if (p.j < atom->nlocal) {
+        const double old_j2 = speed2(v[p.j]);
         for (int d = 0; d < 3; ++d) v[p.j][d] += dvj[d];
+        velocity_changed(old_j2, v[p.j]);
         if (shift_ != 0)
           for (int d = 0; d < 3; ++d) x[p.j][d] += dvj[d] * shift_;
       } else {
@@ -810,7 +815,10 @@ void FixDSMCBubble::resolve(int round, int rounds) {
       comm_timer_.stop();
       for (int q = 0; q < atom->nlocal; q++) {
         double *dv = &impulse_[std::size_t(4 * q)];
+        const bool kicked = dv[0] != 0 || dv[1] != 0 || dv[2] != 0;
+        const double old2 = kicked ? speed2(v[q]) : 0.0;
         for (int d = 0; d < 3; ++d) v[q][d] += dv[d];
+        if (kicked) velocity_changed(old2, v[q]);
         if (shift_ != 0)
           for (int d = 0; d < 3; ++d) x[q][d] += dv[d] * shift_;
         // at most one collision per bubble and pass, so the rank tag is that of its partner
@@ -870,17 +878,27 @@ int FixDSMCBubble::pack_forward_comm(int n, int *list, double *buf, int pbc_flag
 void FixDSMCBubble::unpack_forward_comm(int n, int first, double *buf) {
   if (exchange_ == Exchange::velocity && shift_ != 0) {
     double **v = atom->v, **x = atom->x;
-    for (int q = 0; q < n; q++)
-      for (int d = 0; d < 3; ++d) {
-        v[first + q][d] = buf[6 * q + d];
-        x[first + q][d] = buf[6 * q + 3 + d];
-      }
+    for (int q = 0; q < n; q++) {
+      double *vq = v[first + q];
+      const double *in = &buf[6 * q];
+      const bool changed = vq[0] != in[0] || vq[1] != in[1] || vq[2] != in[2];
+      const double old2 = changed ? speed2(vq) : 0.0;
+      for (int d = 0; d < 3; ++d) vq[d] = in[d];  // (a zero's sign too)
+      if (changed) velocity_changed(old2, vq);
+      for (int d = 0; d < 3; ++d) x[first + q][d] = buf[6 * q + 3 + d];
+    }
     return;
   }
   if (exchange_ == Exchange::velocity) {
     double **v = atom->v;
-    for (int q = 0; q < n; q++)
-      for (int d = 0; d < 3; ++d) v[first + q][d] = buf[3 * q + d];
+    for (int q = 0; q < n; q++) {
+      double *vq = v[first + q];
+      const double *in = &buf[3 * q];
+      const bool changed = vq[0] != in[0] || vq[1] != in[1] || vq[2] != in[2];
+      const double old2 = changed ? speed2(vq) : 0.0;
+      for (int d = 0; d < 3; ++d) vq[d] = in[d];  // (a zero's sign too)
+      if (changed) velocity_changed(old2, vq);
+    }
     return;
   }
   std::vector<double> &values = exchange_ == Exchange::owner ? owner_ : best_;

@@ -17,6 +17,7 @@ FixStyle(dsmc/bubble,FixDSMCBubble);
 #ifndef LMP_FIX_DSMC_BUBBLE_H
 #define LMP_FIX_DSMC_BUBBLE_H
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -134,8 +135,19 @@ class FixDSMCBubble : public Fix {
   std::vector<uint64_t> candidates_;   // id << 32 | local index, in id order
   void build_scopes();
   int count_substeps();  // returns the largest n_i of this rank
-  double fastest_speed() const;
-  double fastest_ = 0;  // the largest bubble speed at the start of the round
+  double fastest_speed();  // a sweep of every local and ghost bubble
+  double fastest_ = 0;      // the largest bubble speed at the start of the round
+  // Between rounds the largest |v|^2 follows the collisions instead of a sweep per round (one
+  // fast bubble can set hundreds of rounds): every changed velocity raises it to the new value;
+  // a change of a bubble that may have been the fastest (its old |v|^2 equal to the largest)
+  // marks it stale, and the next round sweeps again. Either way the exact maximum
+  double fastest2_ = 0;
+  bool fastest_stale_ = true;
+  static double speed2(const double *v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; }
+  void velocity_changed(double old2, const double *v) {
+    if (old2 >= fastest2_) fastest_stale_ = true;
+    fastest2_ = std::max(fastest2_, speed2(v));
+  }
   double scope_volume(const double *xi, double radius) const;
   void propose(int round, int rounds);
   void resolve(int round, int rounds);
