@@ -875,30 +875,26 @@ int FixDSMCBubble::pack_forward_comm(int n, int *list, double *buf, int pbc_flag
   return n;
 }
 
+void FixDSMCBubble::take_velocity(double *vq, const double *in) {
+  // a ghost's velocity from its owner (a zero's sign too), the largest speed following it
+  const bool changed = vq[0] != in[0] || vq[1] != in[1] || vq[2] != in[2];
+  const double old2 = changed ? speed2(vq) : 0.0;
+  for (int d = 0; d < 3; ++d) vq[d] = in[d];
+  if (changed) velocity_changed(old2, vq);
+}
+
 void FixDSMCBubble::unpack_forward_comm(int n, int first, double *buf) {
   if (exchange_ == Exchange::velocity && shift_ != 0) {
     double **v = atom->v, **x = atom->x;
     for (int q = 0; q < n; q++) {
-      double *vq = v[first + q];
-      const double *in = &buf[6 * q];
-      const bool changed = vq[0] != in[0] || vq[1] != in[1] || vq[2] != in[2];
-      const double old2 = changed ? speed2(vq) : 0.0;
-      for (int d = 0; d < 3; ++d) vq[d] = in[d];  // (a zero's sign too)
-      if (changed) velocity_changed(old2, vq);
+      take_velocity(v[first + q], &buf[6 * q]);
       for (int d = 0; d < 3; ++d) x[first + q][d] = buf[6 * q + 3 + d];
     }
     return;
   }
   if (exchange_ == Exchange::velocity) {
     double **v = atom->v;
-    for (int q = 0; q < n; q++) {
-      double *vq = v[first + q];
-      const double *in = &buf[3 * q];
-      const bool changed = vq[0] != in[0] || vq[1] != in[1] || vq[2] != in[2];
-      const double old2 = changed ? speed2(vq) : 0.0;
-      for (int d = 0; d < 3; ++d) vq[d] = in[d];  // (a zero's sign too)
-      if (changed) velocity_changed(old2, vq);
-    }
+    for (int q = 0; q < n; q++) take_velocity(v[first + q], &buf[3 * q]);
     return;
   }
   std::vector<double> &values = exchange_ == Exchange::owner ? owner_ : best_;

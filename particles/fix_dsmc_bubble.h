@@ -148,6 +148,7 @@ class FixDSMCBubble : public Fix {
     if (old2 >= fastest2_) fastest_stale_ = true;
     fastest2_ = std::max(fastest2_, speed2(v));
   }
+  void take_velocity(double *vq, const double *in);
   double scope_volume(const double *xi, double radius) const;
   void propose(int round, int rounds);
   void resolve(int round, int rounds);
