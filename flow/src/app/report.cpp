@@ -22,8 +22,9 @@ void print_progress(const RunState &run, long step_done, const StepReport &rep,
   if (solver)
     std::printf("  p: %d it, res %.2e  div %.2e  du/dt %.3e", rep.pressure_iterations,
                 rep.pressure_residual, rep.max_divergence, rep.change);
-  if (exchange_seconds >= 0)
-    std::printf("  exchange %.3g ms", 1e3 * exchange_seconds / double(step_done));
+  if (exchange_seconds >= 0)  // per exchange of this run (a resumed one counts from its restart)
+    std::printf("  exchange %.3g ms",
+                1e3 * exchange_seconds / double(std::max(1L, step_done - run.first_step)));
   if (run.coupling)
     std::printf("  gas %.9e m^3 (max eps_g %.3f)  F_liquid (%.6e, %.6e, %.6e) N",
                 run.last_deposits.gas_volume, run.last_deposits.max_gas_fraction,
