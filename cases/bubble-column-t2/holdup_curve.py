@@ -47,9 +47,10 @@ asked for, and plots the curve beside the drift-flux estimate from bubbly's own 
                  (seed eq. 3 as written), implicit, or auto (the default): implicit at the dense
                  runs' v_s (--dense-from and above), lagged below; implicit runs go to
                  DIR/...-fluximplicit. Lagged, the 5 cm/s column diverged at 3.57 s in a
-                 period-two mode of its dense corner (docs/case-file.md, "Coupled runs"); on T1
-                 and the periodic swarm the two give the same statistics (their READMEs). The
-                 4 cm/s point of results/ ran lagged (--gas-flux lagged repeats it)
+                 period-two mode of its dense corner (docs/case-file.md, "Coupled runs"), the
+                 periodic swarm at 4 cm/s at 2 s; on T1 and the swarm at 3 cm/s the two give the
+                 same statistics (their READMEs). The 4 cm/s point of results/ ran lagged
+                 (--gas-flux lagged repeats it)
 Writes DIR/holdup_curve.csv (one row per v_s: hold-up, spread, samples, delivered / requested
 over the whole run, the drift flux, the warm start, delivered / requested over the window, the
 window itself, and the sparger's tries and overlap, the integrator, grow and push as the run's
