@@ -193,13 +193,14 @@ void FixDSMCBubble::end_of_step() {
   // the work of the step: the pairs in this rank's scopes (the density the proposals draw on)
   timer_.count(double(scope_partners_.size()));
   int mine = count_substeps(), rounds = 1;
-  busy_.clear();
-  for (std::size_t s = 0; s < scopes_.size(); ++s)
-    if (scopes_[s].substeps > 1) busy_.push_back(int(s));
   if (nearest_on() || boundary_nearest_) find_nearest();
   comm_timer_.start();
   MPI_Allreduce(&mine, &rounds, 1, MPI_INT, MPI_MAX, world);
   comm_timer_.stop();
+  busy_.clear();
+  if (rounds > 1)  // (one round, the usual step: every scope proposes in it)
+    for (std::size_t s = 0; s < scopes_.size(); ++s)
+      if (scopes_[s].substeps > 1) busy_.push_back(int(s));
   max_substeps_met_ = std::max(max_substeps_met_, double(rounds));
   for (int round = 0; round < rounds; ++round) {
     // collisions of the earlier rounds may have sped bubbles up
