@@ -22,6 +22,15 @@ over the cross-section. Everything else follows from these and the grid, by the 
                     states K instead (T1: 1 at either grid; P2 at 5 mm and 2.5 ms: 2, where one cell
                     let the outflow reach CFL 0.5 and P2 diverge at its slits)
   DSMC              searching scope 3 Db, Verlet shell Db (seed §3.3)
+  gas flux          [coupling] gas_flux = "implicit" where a sparger over the whole bottom
+                    (at least half of it) aerates the column to a drift-flux hold-up
+                    (scripts/drift_flux.py) of DENSE_HOLDUP or more, else the default "lagged"
+                    (seed eq. 3 as written; docs/case-file.md, "Coupled runs"). Measured: the
+                    periodic swarm is stable lagged at 3 cm/s (estimate 21 %, 18.7 % run) and
+                    diverges at 4 cm/s (33 %, 27 %); T2's dense points (3.5 cm/s and up, 27 %)
+                    run implicit. A plume over part of the bottom stays lagged: the scaled P1
+                    (eps_s = 0.5, up to 0.52 in its densest cells) ran 2.5 s lagged with its rise
+                    alternating by 1.2 % (cases/bubble-column-p1/README.md)
   plume warning     a sparger on part of the bottom carries the gas through a plume: the gas
                     flux over the sparger j_s = vb L D / A_s gives a gas fraction there of
                     eps_s = min(0.5, j_s / release), and the liquid in the plume can reach
@@ -101,6 +110,23 @@ def triple(text, what, kind=float):
     return values
 
 
+# the drift-flux hold-up from which a column over a full sparger takes the gas flux implicitly
+# (the docstring's gas-flux rule)
+DENSE_HOLDUP = 0.25
+
+
+def dense_gas_flux(diameter, superficial, sparger_share):
+    """the gas-flux rule: (implicit?, the drift-flux hold-up or None above its range)"""
+    from drift_flux import holdup
+    if sparger_share < 0.5:
+        return False, None
+    try:
+        eps = holdup(superficial, diameter)
+    except ValueError:  # above the homogeneous range of the estimate (eps > 0.5)
+        return True, None
+    return eps >= DENSE_HOLDUP, eps
+
+
 def plan(size, cells, nozzles, pitch, diameter, superficial, time=20.0, dt=None, substeps=10,
          slit_cells=None, periodic_sides=False):
     """the column's numbers, checked; raises ValueError naming the option"""
@@ -147,7 +173,9 @@ def plan(size, cells, nozzles, pitch, diameter, superficial, time=20.0, dt=None,
     eps_s = min(0.5, superficial * L * D / sparger_area / terminal_velocity(diameter))
     rise = min(H, 5 * math.sqrt(sparger_area))
     plume = math.sqrt(GRAVITY * eps_s * rise) if not periodic_sides and sparger_area < 0.5 * L * D else 0.0
-    return dict(plume=plume, plume_cfl=plume * dt / hmin,
+    implicit_flux, dense_eps = dense_gas_flux(diameter, superficial,
+                                              1.0 if periodic_sides else sparger_area / (L * D))
+    return dict(plume=plume, plume_cfl=plume * dt / hmin, implicit_flux=implicit_flux, dense_eps=dense_eps,
                 periodic=periodic_sides, L=L, D=D, H=H, cells=cells, h=h, dt=dt, substeps=substeps, steps=steps, time=time,
                 every=per_second, average_from=time / 4, checkpoint_every=5 * per_second, halo=halo,
                 filter=1.5 * hmax, slit=slit, slit_z=H - slit_cells * h[2], slit_cells=slit_cells,
@@ -238,6 +266,12 @@ def case_toml(p, title, command, post, run):
     w("[coupling]")
     w("substeps = %d" % p["substeps"])
     w(line("halo = %d" % p["halo"], "the filter half-width (%s mm) fits in %d cells" % (txt(1e3 * p["filter"]), p["halo"])))
+    if p["implicit_flux"]:
+        w("# a dense column (%s): the gas flux taken implicitly, where the lagged one"
+          % ("drift-flux hold-up %s %%" % txt(round(100 * p["dense_eps"], 1)) if p["dense_eps"] is not None
+             else "above the drift-flux estimate's range"))
+        w("# alternates and diverges (scripts/bubbly_column.py, the gas-flux rule)")
+        w('gas_flux = "implicit"')
     return "\n".join(t) + "\n"
 
 

@@ -181,6 +181,29 @@ def main():
             warned.append(p.returncode == 0 and "warning: the sparger covers part of the bottom" in p.stdout)
         check(warned == [True, False, False], "the plume warning: P1's sparger at dt 5 ms %s, at 2.5 ms %s, a full "
               "sparger %s" % tuple("warned" if w else "quiet" for w in warned))
+        # the gas-flux rule: T2's full sparger implicit from a drift-flux hold-up of 25 % (3.5
+        # cm/s: 26.5 %; 3 cm/s: 21.1 %, where the periodic swarm ran stable lagged; the hold-up
+        # an independent bisection of eps v_slip(eps) = v_s here), P1's plume lagged at any flow
+        t2 = ["new-column", os.path.join(work, "dense"), "--size", "0.2x0.2x0.6", "--cell-size", "0.01",
+              "--nozzles", "25x25", "--pitch", "0.008", "--bubble-diameter", "0.004", "--force"]
+
+        def swarm_holdup(vs, d=0.004):
+            lo, hi = 0.0, 0.5
+            for _ in range(60):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if mid * bubbly_column.terminal_velocity(d, mid) < vs else (lo, mid)
+            return 0.5 * (lo + hi)
+
+        flux = []
+        for cmd in (t2 + ["--superficial", "0.03"], t2 + ["--superficial", "0.035"],
+                    t2 + ["--superficial", "0.05"], changed(plume, ["--superficial", "0.05", "--dt", "0.0025"])):
+            p = subprocess.run([launcher] + cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            toml = tomllib.load(open(os.path.join(cmd[1], "case.toml"), "rb")) if p.returncode == 0 else {}
+            flux.append(toml.get("coupling", {}).get("gas_flux", "lagged") if toml else "failed")
+        eps = [swarm_holdup(v) for v in (0.03, 0.035)]
+        check(flux == ["lagged", "implicit", "implicit", "lagged"] and eps[0] < 0.25 <= eps[1],
+              "the gas-flux rule: a full sparger at 3 / 3.5 / 5 cm/s (drift-flux hold-up %.1f / %.1f %%) %s, "
+              "P1's plume at 5 cm/s %s" % (100 * eps[0], 100 * eps[1], " / ".join(flux[:3]), flux[3]))
         # an existing case that differs is kept
         first = subprocess.run([launcher] + base, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         argv = list(base)
