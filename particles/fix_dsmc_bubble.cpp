@@ -81,8 +81,10 @@ FixDSMCBubble::FixDSMCBubble(LAMMPS *lmp_, int narg, char **arg) : Fix(lmp_, nar
   }
   nevery = 1;
   // Comm sizes its buffers from these at init
-  comm_forward = 6;  // velocities, and positions moved within the step (Algorithm 3.1 line 18)
-  comm_reverse = 4;  // the impulse and, for boundary_momentum, the rank it comes from
+  // velocities, and positions moved within the step (Algorithm 3.1 line 18), and the count that
+  // heads a list of changes (moved_)
+  comm_forward = 7;
+  comm_reverse = 5;  // the impulse and, for boundary_momentum, the rank it comes from; the count
   vector_flag = 1;
   // 6 totals, then the collisions of every type pair I <= J: (1,1), (1,2), ..., (2,2), ...
   const int nt = atom->ntypes;
@@ -117,6 +119,19 @@ void FixDSMCBubble::init() {
   for (int f = 0; f < modify->nfix && !forces_; ++f)
     forces_ = dynamic_cast<FixBubbleForces *>(modify->fix[f]);
   stokes_cache_.clear();
+  // the ghosts' velocities are their owners' at end_of_step unless a fix changes them after
+  // LAMMPS's communication of the step: any post_force or final_integrate fix (fix nve's
+  // second half, a thermostat), or an end_of_step fix before this one that is not known to
+  // leave velocities alone
+  sync_ghosts_ = modify->n_post_force > 0 || modify->n_final_integrate > 0;
+  static const char *const quiet[] = {"bubble/couple", "ave/time",      "ave/atom", "ave/chunk",
+                                      "ave/histo",     "ave/correlate", "print",    "store/state",
+                                      "vector"};
+  for (int f = 0; f < modify->nfix && modify->fix[f] != this; ++f)
+    if ((modify->fmask[f] & FixConst::END_OF_STEP) &&
+        std::none_of(std::begin(quiet), std::end(quiet),
+                     [&](const char *q) { return std::strcmp(q, modify->fix[f]->style) == 0; }))
+      sync_ghosts_ = true;
   if (uses_positions() && !neighbor->dist_check && comm->me == 0)
     error->warning(FLERR,
                    "Fix dsmc/bubble collision seed keeps a Verlet list of Rs + skin, "
@@ -192,6 +207,12 @@ void FixDSMCBubble::end_of_step() {
   scopes_step_ = update->ntimestep;
   // the work of the step: the pairs in this rank's scopes (the density the proposals draw on)
   timer_.count(double(scope_partners_.size()));
+  if (sync_ghosts_) {
+    shift_ = 0;
+    send_all_ = true;
+    forward_velocities(3);
+    send_all_ = false;
+  }
   int mine = count_substeps(), rounds = 1;
   if (nearest_on() || boundary_nearest_) find_nearest();
   comm_timer_.start();
@@ -738,6 +759,7 @@ void FixDSMCBubble::resolve(int round, int rounds) {
   // what it touched; both are indexed by local and ghost atoms
   if (best_.size() != std::size_t(nall)) best_.assign(std::size_t(nall), -1.0);
   if (impulse_.size() != std::size_t(4 * nall)) impulse_.assign(std::size_t(4 * nall), 0.0);
+  if (moved_.size() != std::size_t(nall)) moved_.assign(std::size_t(nall), 0);
   for (int pass = 0;; ++pass) {
     // the proposals, and those with a ghost partner: without any of these on any rank, the
     // conflicts are all local and the priorities and impulses need no communication
@@ -757,8 +779,8 @@ void FixDSMCBubble::resolve(int round, int rounds) {
     if (across) {
       exchange_ = Exchange::priority;
       comm_timer_.start();
-      comm->reverse_comm_fix(this, 1);
-      comm->forward_comm_fix(this, 1);
+      comm->reverse_comm_fix(this, 2);
+      comm->forward_comm_fix(this, 2);
       comm_timer_.stop();
     }
 
@@ -785,12 +807,14 @@ void FixDSMCBubble::resolve(int round, int rounds) {
       const double old_i2 = speed2(v[p.i]);
       for (int d = 0; d < 3; ++d) v[p.i][d] += dvi[d];
       velocity_changed(old_i2, v[p.i]);
+      mark_moved(p.i);
       if (shift_ != 0)
         for (int d = 0; d < 3; ++d) x[p.i][d] += dvi[d] * shift_;
       if (p.j < atom->nlocal) {
         const double old_j2 = speed2(v[p.j]);
         for (int d = 0; d < 3; ++d) v[p.j][d] += dvj[d];
         velocity_changed(old_j2, v[p.j]);
+        mark_moved(p.j);
         if (shift_ != 0)
           for (int d = 0; d < 3; ++d) x[p.j][d] += dvj[d] * shift_;
       } else {
@@ -812,16 +836,28 @@ void FixDSMCBubble::resolve(int round, int rounds) {
     if (across) {
       exchange_ = Exchange::impulse;
       comm_timer_.start();
-      comm->reverse_comm_fix(this, 4);
+      comm->reverse_comm_fix(this, 5);
       comm_timer_.stop();
+      // a zero added to -0.0 gives +0.0: such a bubble changed too (its ghosts keep the bits)
+      const auto flips = [](double a, double b) {
+        return a == 0 && std::signbit(a) && !std::signbit(b);
+      };
       for (int q = 0; q < atom->nlocal; q++) {
         double *dv = &impulse_[std::size_t(4 * q)];
         const bool kicked = dv[0] != 0 || dv[1] != 0 || dv[2] != 0;
         const double old2 = kicked ? speed2(v[q]) : 0.0;
-        for (int d = 0; d < 3; ++d) v[q][d] += dv[d];
+        bool changed = kicked;
+        for (int d = 0; d < 3; ++d) {
+          changed = changed || flips(v[q][d], dv[d]);
+          v[q][d] += dv[d];
+        }
         if (kicked) velocity_changed(old2, v[q]);
         if (shift_ != 0)
-          for (int d = 0; d < 3; ++d) x[q][d] += dv[d] * shift_;
+          for (int d = 0; d < 3; ++d) {
+            changed = changed || flips(x[q][d], dv[d] * shift_);
+            x[q][d] += dv[d] * shift_;
+          }
+        if (changed) mark_moved(q);
         // at most one collision per bubble and pass, so the rank tag is that of its partner
         if (boundary_momentum_ && dv[3] > 0) {
           const auto a = std::size_t(dv[3]) - 1;
@@ -840,40 +876,95 @@ void FixDSMCBubble::resolve(int round, int rounds) {
     }
     // ghosts take the new velocities for the next pass or round
     // (and the positions, when this round moved them)
-    exchange_ = Exchange::velocity;
-    comm_timer_.start();
-    comm->forward_comm_fix(this, shift_ != 0 ? 6 : 3);
-    comm_timer_.stop();
+    forward_velocities(shift_ != 0 ? 6 : 3);
     proposals_.swap(pending_);
   }
 }
 
+void FixDSMCBubble::forward_velocities(int size) {
+  // the ghosts take their owners' new velocities (and positions); size 3 or 6 per atom
+  const std::size_t nall = std::size_t(atom->nlocal + atom->nghost);
+  if (moved_.size() != nall) moved_.assign(nall, 0);
+  exchange_ = Exchange::velocity;
+  comm_timer_.start();
+  comm->forward_comm_fix(this, size + 1);
+  comm_timer_.stop();
+  for (const int q : moved_list_) moved_[std::size_t(q)] = 0;
+  moved_list_.clear();
+}
+
+namespace {
+// A sparse message of `per` values for each atom q of a swap's list of n for which
+// send(q): the count k, then q and the values; or, when that is not shorter, -1 and the values
+// of all n. Returns the doubles written.
+template <class Send, class Put>
+int pack_changes(int n, int per, double *buf, Send &&send, Put &&put) {
+  // an empty list sends nothing (CommTiled sends what this returns to a receive of 0)
+  if (n == 0) return 0;
+  int k = 0;
+  for (int q = 0; q < n; q++) k += send(q) ? 1 : 0;
+  if (k * (per + 1) >= n * per) {
+    buf[0] = -1;
+    for (int q = 0; q < n; q++) put(q, &buf[1 + per * q]);
+    return 1 + per * n;
+  }
+  buf[0] = double(k);
+  double *out = buf + 1;
+  for (int q = 0; q < n && k > 0; q++)
+    if (send(q)) {
+      out[0] = double(q);
+      put(q, out + 1);
+      out += per + 1;
+      --k;
+    }
+  return int(out - buf);
+}
+
+// the other side: take(q, values) for every atom the message carries
+template <class Take>
+void unpack_changes(int n, int per, const double *buf, Take &&take) {
+  if (n == 0) return;  // nothing was sent for an empty list
+  if (buf[0] < 0) {
+    for (int q = 0; q < n; q++) take(q, &buf[1 + per * q]);
+    return;
+  }
+  const int k = int(buf[0]);
+  for (int c = 0; c < k; c++) {
+    const double *in = buf + 1 + std::ptrdiff_t(c) * (per + 1);
+    take(int(in[0]), in + 1);
+  }
+}
+}  // namespace
+
 int FixDSMCBubble::pack_forward_comm(int n, int *list, double *buf, int pbc_flag, int *pbc) {
-  if (exchange_ == Exchange::velocity && shift_ != 0) {
+  if (exchange_ == Exchange::owner) {
+    for (int q = 0; q < n; q++) buf[q] = owner_[std::size_t(list[q])];
+    return n;
+  }
+  if (exchange_ == Exchange::priority)  // a ghost left at -1 has an owner at -1 (reverse first)
+    return pack_changes(
+        n, 1, buf, [&](int q) { return best_[std::size_t(list[q])] != -1.0; },
+        [&](int q, double *out) { out[0] = best_[std::size_t(list[q])]; });
+  double **v = atom->v, **x = atom->x;
+  const auto send = [&](int q) { return send_all_ || moved_[std::size_t(list[q])] != 0; };
+  if (shift_ != 0) {
     // positions as LAMMPS's own communication sends them (orthogonal box: + the image shift)
-    double **v = atom->v, **x = atom->x;
     double shift[3] = {0, 0, 0};
     if (pbc_flag) {
       shift[0] = pbc[0] * domain->xprd;
       shift[1] = pbc[1] * domain->yprd;
       shift[2] = pbc[2] * domain->zprd;
     }
-    for (int q = 0; q < n; q++)
+    return pack_changes(n, 6, buf, send, [&](int q, double *out) {
       for (int d = 0; d < 3; ++d) {
-        buf[6 * q + d] = v[list[q]][d];
-        buf[6 * q + 3 + d] = x[list[q]][d] + shift[d];
+        out[d] = v[list[q]][d];
+        out[3 + d] = x[list[q]][d] + shift[d];
       }
-    return 6 * n;
+    });
   }
-  if (exchange_ == Exchange::velocity) {
-    double **v = atom->v;
-    for (int q = 0; q < n; q++)
-      for (int d = 0; d < 3; ++d) buf[3 * q + d] = v[list[q]][d];
-    return 3 * n;
-  }
-  const std::vector<double> &values = exchange_ == Exchange::owner ? owner_ : best_;
-  for (int q = 0; q < n; q++) buf[q] = values[std::size_t(list[q])];
-  return n;
+  return pack_changes(n, 3, buf, send, [&](int q, double *out) {
+    for (int d = 0; d < 3; ++d) out[d] = v[list[q]][d];
+  });
 }
 
 void FixDSMCBubble::take_velocity(double *vq, const double *in) {
@@ -885,42 +976,60 @@ void FixDSMCBubble::take_velocity(double *vq, const double *in) {
 }
 
 void FixDSMCBubble::unpack_forward_comm(int n, int first, double *buf) {
-  if (exchange_ == Exchange::velocity && shift_ != 0) {
-    double **v = atom->v, **x = atom->x;
-    for (int q = 0; q < n; q++) {
-      take_velocity(v[first + q], &buf[6 * q]);
-      for (int d = 0; d < 3; ++d) x[first + q][d] = buf[6 * q + 3 + d];
-    }
+  if (exchange_ == Exchange::owner) {
+    for (int q = 0; q < n; q++) owner_[std::size_t(first + q)] = buf[q];
     return;
   }
-  if (exchange_ == Exchange::velocity) {
-    double **v = atom->v;
-    for (int q = 0; q < n; q++) take_velocity(v[first + q], &buf[3 * q]);
+  if (exchange_ == Exchange::priority) {
+    unpack_changes(n, 1, buf,
+                   [&](int q, const double *in) { best_[std::size_t(first + q)] = in[0]; });
     return;
   }
-  std::vector<double> &values = exchange_ == Exchange::owner ? owner_ : best_;
-  for (int q = 0; q < n; q++) values[std::size_t(first + q)] = buf[q];
+  double **v = atom->v, **x = atom->x;
+  // a ghost that changed passes it on to its own ghosts in a later swap (mark_moved)
+  if (shift_ != 0) {
+    unpack_changes(n, 6, buf, [&](int q, const double *in) {
+      take_velocity(v[first + q], in);
+      for (int d = 0; d < 3; ++d) x[first + q][d] = in[3 + d];
+      mark_moved(first + q);
+    });
+    return;
+  }
+  unpack_changes(n, 3, buf, [&](int q, const double *in) {
+    take_velocity(v[first + q], in);
+    mark_moved(first + q);
+  });
 }
 
 int FixDSMCBubble::pack_reverse_comm(int n, int first, double *buf) {
-  if (exchange_ == Exchange::priority) {
-    for (int q = 0; q < n; q++) buf[q] = best_[std::size_t(first + q)];
-    return n;
-  }
-  for (int q = 0; q < n; q++)
-    for (int d = 0; d < 4; ++d) buf[4 * q + d] = impulse_[std::size_t(4 * (first + q) + d)];
-  return 4 * n;
+  if (exchange_ == Exchange::priority)
+    return pack_changes(
+        n, 1, buf, [&](int q) { return best_[std::size_t(first + q)] != -1.0; },
+        [&](int q, double *out) { out[0] = best_[std::size_t(first + q)]; });
+  // the impulses: a ghost with none adds nothing to its owner's zero (a zero's sign aside)
+  const double *imp = impulse_.data();
+  return pack_changes(
+      n, 4, buf,
+      [&](int q) {
+        const double *dv = imp + 4 * std::ptrdiff_t(first + q);
+        return dv[0] != 0 || dv[1] != 0 || dv[2] != 0 || dv[3] != 0;
+      },
+      [&](int q, double *out) {
+        for (int d = 0; d < 4; ++d) out[d] = imp[4 * std::ptrdiff_t(first + q) + d];
+      });
 }
 
 void FixDSMCBubble::unpack_reverse_comm(int n, int *list, double *buf) {
   if (exchange_ == Exchange::priority) {
-    for (int q = 0; q < n; q++)
-      best_[std::size_t(list[q])] = std::max(best_[std::size_t(list[q])], buf[q]);
+    unpack_changes(n, 1, buf, [&](int q, const double *in) {
+      best_[std::size_t(list[q])] = std::max(best_[std::size_t(list[q])], in[0]);
+    });
     return;
   }
   // accumulate: with several swaps the target may itself be a ghost that passes it on
-  for (int q = 0; q < n; q++)
-    for (int d = 0; d < 4; ++d) impulse_[std::size_t(4 * list[q] + d)] += buf[4 * q + d];
+  unpack_changes(n, 4, buf, [&](int q, const double *in) {
+    for (int d = 0; d < 4; ++d) impulse_[std::size_t(4 * list[q] + d)] += in[d];
+  });
 }
 
 void FixDSMCBubble::find_owners() {

@@ -160,6 +160,25 @@ class FixDSMCBubble : public Fix {
   std::vector<double> best_;     // highest priority of a proposal touching each bubble
   std::vector<double> impulse_;  // velocity change of ghost partners, 3 per atom
   Exchange exchange_ = Exchange::priority;
+  // The exchanges of resolve carry only what a pass changed (a pass changes a few bubbles of
+  // the many ghosts): a count, then the index in the swap's list and the values of each, or
+  // every atom of the list when that is shorter (the count -1). moved_ marks the local and ghost
+  // atoms whose velocity (and position) changed since the last velocity exchange, ghosts too
+  // so that a ghost of a ghost hears of it in a later swap; the ghosts of everything else hold
+  // their owners' bits already
+  std::vector<unsigned char> moved_;
+  std::vector<int> moved_list_;
+  void mark_moved(int q) {
+    if (moved_[std::size_t(q)]) return;
+    moved_[std::size_t(q)] = 1;
+    moved_list_.push_back(q);
+  }
+  void forward_velocities(int size);  // the velocity exchange; clears moved_
+  // a fix that may change velocities after LAMMPS's forward communication of the step
+  // (post_force, final_integrate, or an end_of_step before this fix) leaves the ghosts behind
+  // their owners: then a step starts with an exchange of every velocity (set at init)
+  bool sync_ghosts_ = false;
+  bool send_all_ = false;  // the velocity exchange sends every atom of its lists
   bubbly::PhaseTimer timer_, comm_timer_;  // the step, and its collectives
 
   // boundary_momentum yes: the momentum this rank's bubbles received in collisions with the
