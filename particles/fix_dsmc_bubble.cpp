@@ -223,11 +223,35 @@ void FixDSMCBubble::end_of_step() {
     for (std::size_t s = 0; s < scopes_.size(); ++s)
       if (scopes_[s].substeps > 1) busy_.push_back(int(s));
   max_substeps_met_ = std::max(max_substeps_met_, double(rounds));
-  for (int round = 0; round < rounds; ++round) {
+  // A round in which no scope of any rank is due proposes nothing and changes nothing: it is
+  // skipped. Where one bubble sets hundreds of rounds, those were most of a dense column's
+  // rounds, each a sweep of the busy scopes and a collective (T2 at 5 cm/s: 772 a step, 42
+  // with a proposal). A scope of n sub-steps is due in round r when r n / R and (r + 1) n / R
+  // differ in their integer parts (propose), i.e. for its k-th sub-step in round
+  // ceil((k + 1) R / n) - 1; every scope is due in the last round.
+  next_round_.assign(std::size_t(rounds), 0);
+  for (const int s : busy_) {
+    const int n = scopes_[std::size_t(s)].substeps;
+    for (int k = 0; k < n; ++k) next_round_[std::size_t(((k + 1) * rounds + n - 1) / n - 1)] = 1;
+  }
+  // next_round_[r]: the first round from r on in which a scope of this rank is due
+  next_round_[std::size_t(rounds - 1)] = rounds - 1;
+  for (int r = rounds - 2; r >= 0; --r)
+    next_round_[std::size_t(r)] = next_round_[std::size_t(r)] ? r : next_round_[std::size_t(r + 1)];
+  const auto next_due = [&](int from) {
+    if (from == rounds - 1) return from;  // (every rank is due in the last round)
+    int mine_next = next_round_[std::size_t(from)], all_next = mine_next;
+    comm_timer_.start();
+    MPI_Allreduce(&mine_next, &all_next, 1, MPI_INT, MPI_MIN, world);
+    comm_timer_.stop();
+    return all_next;
+  };
+  for (int round = rounds > 1 ? next_due(0) : 0;; round = next_due(round + 1)) {
     // collisions of the earlier rounds may have sped bubbles up
     if (round > 0) fastest_ = fastest_stale_ ? fastest_speed() : std::sqrt(fastest2_);
     propose(round, rounds);
     resolve(round, rounds);
+    if (round + 1 >= rounds) break;
   }
   shift_ = 0;
   timer_.stop();

@@ -126,6 +126,7 @@ class FixDSMCBubble : public Fix {
   // the scopes of more than one sub-step this step, in order: the only ones that propose in a
   // round before the last (a scope of one sub-step proposes in the last round alone)
   std::vector<int> busy_;
+  std::vector<int> next_round_;  // per round: the first one from it on where this rank proposes
   Big<int> scope_partners_;
   // per scope, the partners (indices into scope_partners_) closer than r_i + r_max + skin at the
   // rebuild: the only ones that can overlap i before the next one (each bubble moves less than
