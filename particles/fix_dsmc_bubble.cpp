@@ -476,6 +476,9 @@ int FixDSMCBubble::count_substeps() {
   // a bound that visits no partner settles n_i = 1 for most bubbles of a dilute or slow system:
   // |v_i - v_j| <= |v_i| + max |v| (of this rank; over all ranks for the two limits, so that
   // they do not depend on the layout), with the scope's weight of the rebuild for f_i
+  // LAMMPS's per-atom arrays are contiguous (see propose); kAhead partners ahead
+  double *const v0 = atom->nmax > 0 ? v[0] : nullptr, *const x0 = atom->nmax > 0 ? x[0] : nullptr;
+  constexpr int kAhead = 12;
   const double vmax = fastest_speed();
   fastest_ = vmax;
   double vmax_all = vmax;
@@ -505,6 +508,9 @@ int FixDSMCBubble::count_substeps() {
       double w_all = 0, t2 = 0, g2max = 0;
       for (int k = sc.begin; k < sc.end; ++k) {
         const double w = sc.weight_of(scope_weights_, k);
+        // the partners are in id order, scattered in memory: their velocities fetched ahead
+        if (k + kAhead < sc.end)
+          __builtin_prefetch(v0 + 3 * std::ptrdiff_t(scope_partners_[std::size_t(k + kAhead)]));
         const double *vj = v[scope_partners_[std::size_t(k)]];
         const double g[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
         const double gg = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
@@ -527,6 +533,11 @@ int FixDSMCBubble::count_substeps() {
     for (int k = sc.begin; k < sc.end; ++k) {
       double w = sc.weight_of(scope_weights_, k);
       const int j = scope_partners_[std::size_t(k)];
+      if (k + kAhead < sc.end) {
+        const auto ahead = 3 * std::ptrdiff_t(scope_partners_[std::size_t(k + kAhead)]);
+        __builtin_prefetch(v0 + ahead);
+        if (reach > 0) __builtin_prefetch(x0 + ahead);
+      }
       if (reach > 0) {
         // a partner beyond Rs adds nothing: its weight taken as zero rather than skipped, so
         // that the loop has no branch to mispredict (the sums are those of the skipping loop
