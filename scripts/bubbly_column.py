@@ -9,7 +9,7 @@ over the cross-section. Everything else follows from these and the grid, by the 
 (each reproduces the T1 case the seed ran, cases/bubble-column-t1):
 
   flow step         dt_flow = 0.5 s/m x the smallest cell size (5 mm: 2.5 ms; CFL ~ 0.5 at
-                    1 m/s), N_i = 10 bubble steps in it
+                    1 m/s), N_i = 10 bubble steps in it (half of both for a dense column, below)
   coupling halo     the filter half-width 1.5 x the largest spacing in whole smallest cells
   output            fields every 1 s, averages from a quarter of the run, checkpoints every 5 s
   release           at 1.5 Db above the bottom, at the bubble's terminal velocity in still water
@@ -22,6 +22,15 @@ over the cross-section. Everything else follows from these and the grid, by the 
                     states K instead (T1: 1 at either grid; P2 at 5 mm and 2.5 ms: 2, where one cell
                     let the outflow reach CFL 0.5 and P2 diverge at its slits)
   DSMC              searching scope 3 Db, Verlet shell Db (seed §3.3)
+  dense column      a sparger over at least half of the bottom at a drift-flux hold-up of
+                    DENSE_HOLDUP or more (T2 from 3.5 cm/s) takes the settings T2's dense points
+                    ran with (cases/bubble-column-t2/README.md): half the flow step, the bubble
+                    step kept (unless --dt or --substeps say otherwise: at 4 cm/s the 10 mm case's
+                    5 ms step let the start-up circulation reach CFL 1 at 3.4 s), the dense sparger
+                    (in.column's tries 128 and overlap 0.05, 0.2 from a hold-up of 40 %: the
+                    strict sparger owed 2.4 % of the gas at 4 cm/s, 5 cm/s needed the deeper
+                    overlap), the drag implicit (integrator implicit: explicit Euler's drag ran away
+                    twice at 4 cm/s) and the gas flux below
   gas flux          [coupling] gas_flux = "implicit" where a sparger over the whole bottom
                     (at least half of it) aerates the column to a drift-flux hold-up
                     (scripts/drift_flux.py) of DENSE_HOLDUP or more, else the default "lagged"
@@ -127,7 +136,7 @@ def dense_gas_flux(diameter, superficial, sparger_share):
     return eps >= DENSE_HOLDUP, eps
 
 
-def plan(size, cells, nozzles, pitch, diameter, superficial, time=20.0, dt=None, substeps=10,
+def plan(size, cells, nozzles, pitch, diameter, superficial, time=20.0, dt=None, substeps=None,
          slit_cells=None, periodic_sides=False):
     """the column's numbers, checked; raises ValueError naming the option"""
     L, D, H = size
@@ -146,7 +155,16 @@ def plan(size, cells, nozzles, pitch, diameter, superficial, time=20.0, dt=None,
     if span > min(L, D) * (1 + 1e-12):
         raise ValueError("--nozzles %dx%d at --pitch %s m spans %s m with the bubbles, wider than the "
                          "column (%s m)" % (nozzles, nozzles, txt(pitch), txt(span), txt(min(L, D))))
-    dt = dt if dt is not None else 0.5 * hmin
+    # the sparger's share of the bottom and the dense-column rule (the docstring)
+    sparger_area = ((nozzles - 1) * pitch + pitch) ** 2
+    implicit_flux, dense_eps = dense_gas_flux(diameter, superficial,
+                                              1.0 if periodic_sides else sparger_area / (L * D))
+    dense = implicit_flux
+    # a dense column: half the flow step, the bubble step kept
+    dt_default = (0.25 if dense else 0.5) * hmin
+    if substeps is None:
+        substeps = 5 if dense and dt is None else 10
+    dt = dt if dt is not None else dt_default
     steps = int(round(time / dt))
     if steps < 1 or abs(steps * dt - time) > 1e-9 * time:
         raise ValueError("--time %s s is not a whole number of flow steps of %s s" % (txt(time), txt(dt)))
@@ -169,13 +187,13 @@ def plan(size, cells, nozzles, pitch, diameter, superficial, time=20.0, dt=None,
     if not periodic_sides and (slit_cells < 1 or slit_cells > cells[2] // 3):
         raise ValueError("--slit-cells %d: between 1 and a third of the %d cells in z" % (slit_cells, cells[2]))
     # the plume over a sparger on part of the bottom (the docstring's plume warning)
-    sparger_area = ((nozzles - 1) * pitch + pitch) ** 2
     eps_s = min(0.5, superficial * L * D / sparger_area / terminal_velocity(diameter))
     rise = min(H, 5 * math.sqrt(sparger_area))
     plume = math.sqrt(GRAVITY * eps_s * rise) if not periodic_sides and sparger_area < 0.5 * L * D else 0.0
-    implicit_flux, dense_eps = dense_gas_flux(diameter, superficial,
-                                              1.0 if periodic_sides else sparger_area / (L * D))
     return dict(plume=plume, plume_cfl=plume * dt / hmin, implicit_flux=implicit_flux, dense_eps=dense_eps,
+                dense=dense, tries=128 if dense else 32,
+                overlap=(0.2 if dense_eps is None or dense_eps >= 0.4 else 0.05) if dense else 0.0,
+                integrator="implicit" if dense else "euler",
                 periodic=periodic_sides, L=L, D=D, H=H, cells=cells, h=h, dt=dt, substeps=substeps, steps=steps, time=time,
                 every=per_second, average_from=time / 4, checkpoint_every=5 * per_second, halo=halo,
                 filter=1.5 * hmax, slit=slit, slit_z=H - slit_cells * h[2], slit_cells=slit_cells,
@@ -325,13 +343,13 @@ def in_column(p, title):
 #            fraction warm (drift_flux.py prints it), so that the drag starts in balance
 #                                                         default %(release)s (a lone bubble's)
 #   tries    the sparger's candidate release points per bubble (fix bubble/inject tries)
-#                                                                        default 32
+#                                                                        default %(tries)s
 #   overlap  the deepest overlap, as a fraction of the contact distance, that a bubble none of
 #            whose candidates is clear may take (0: it stays owed and is tried again at the next
 #            batch). Above about 25 %% gas over the nozzles random insertion stops finding room
 #            (random sequential addition jams at 38 %%): a dense swarm needs more tries and an
 #            overlap such as the 5 %% the collisions leave in the bulk
-#            (particles/doc/fix_bubble_inject.md)                              default 0
+#            (particles/doc/fix_bubble_inject.md)                              default %(overlap)s
 #   push     a nozzle owing this many bubbles places one per batch however crowded its release
 #            zone (fix bubble/inject push; 0: never): under a downflow the swarm over some nozzles
 #            can be denser than tries and overlap fill, and the gas asked for goes in anyway
@@ -339,7 +357,7 @@ def in_column(p, title):
 #   integrator  the bubbles' equation of motion: euler (explicit), implicit (Euler with the drag
 #            implicit: stable whatever the slip; explicit Euler's drag runs away above a slip of
 #            ~3 m/s in a 30 %% swarm at a 0.5 ms bubble step) or rk4
-#            (particles/doc/fix_bubble_forces.md)                              default euler
+#            (particles/doc/fix_bubble_forces.md)                              default %(integrator)s
 #   grow     a new bubble's gas enters the grid over this time after its batch (s; fix
 #            bubble/couple grow), as the liquid makes room for a bubble forming at its nozzle: 0
 #            puts it there within the flow step of its batch, which at a short flow step and a
@@ -363,9 +381,9 @@ variable checkpoints index out
 variable dump index 0
 variable warm index 0
 variable warm_velocity index %(release)s
-variable tries index 32
-variable integrator index euler
-variable overlap index 0
+variable tries index %(tries)s
+variable integrator index %(integrator)s
+variable overlap index %(overlap)s
 variable push index 0
 variable grow index 0
 variable balance index brick
@@ -446,6 +464,7 @@ if "${dump} == 1" then "write_dump all custom column.bubbles id x y z vx vy vz m
            release=num(p["release"]), jitter=num(p["jitter"]), column=num(p["column"]),
            remove=num(p["remove_above"]), sigma=num(SURFACE_TENSION),
            warm_basis=warm_basis(), scope_weight=SCOPE_WEIGHT,
+           tries=p["tries"], overlap=num(p["overlap"]) if p["overlap"] else "0", integrator=p["integrator"],
            warm_x=num(p["L"] - p["d"]), warm_y=num(p["D"] - p["d"]), warm_z0=num(p["z0"] + p["column"]),
            warm_z1=num(p["remove_above"]))
 

@@ -194,16 +194,27 @@ def main():
                 lo, hi = (mid, hi) if mid * bubbly_column.terminal_velocity(d, mid) < vs else (lo, mid)
             return 0.5 * (lo + hi)
 
-        flux = []
+        # and with the flux the rest of the dense-column rule: half the flow step (the bubble step
+        # kept), in.column's dense sparger (tries 128, overlap 0.05, 0.2 from 40 %) and implicit drag
+        flux, knobs = [], []
         for cmd in (t2 + ["--superficial", "0.03"], t2 + ["--superficial", "0.035"],
                     t2 + ["--superficial", "0.05"], changed(plume, ["--superficial", "0.05", "--dt", "0.0025"])):
             p = subprocess.run([launcher] + cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
             toml = tomllib.load(open(os.path.join(cmd[1], "case.toml"), "rb")) if p.returncode == 0 else {}
             flux.append(toml.get("coupling", {}).get("gas_flux", "lagged") if toml else "failed")
+            given = dict(re.findall(r"^variable (\w+) index (\S+)", open(os.path.join(cmd[1], "in.column")).read(), re.M)) \
+                if toml else {}
+            knobs.append((toml["time"]["dt"], toml["time"]["dt"] / toml["coupling"]["substeps"],
+                          given.get("tries"), given.get("overlap"), given.get("integrator")) if toml else None)
         eps = [swarm_holdup(v) for v in (0.03, 0.035)]
         check(flux == ["lagged", "implicit", "implicit", "lagged"] and eps[0] < 0.25 <= eps[1],
               "the gas-flux rule: a full sparger at 3 / 3.5 / 5 cm/s (drift-flux hold-up %.1f / %.1f %%) %s, "
               "P1's plume at 5 cm/s %s" % (100 * eps[0], 100 * eps[1], " / ".join(flux[:3]), flux[3]))
+        want = [(0.005, 0.0005, "32", "0", "euler"), (0.0025, 0.0005, "128", "0.05", "implicit"),
+                (0.0025, 0.0005, "128", "0.2", "implicit"), (0.0025, 0.00025, "32", "0", "euler")]
+        check(all(k is not None and close(k[0], w[0]) and close(k[1], w[1]) and k[2:] == w[2:]
+                  for k, w in zip(knobs, want)),
+              "the dense-column rule: (flow step, bubble step, tries, overlap, integrator) %s" % knobs)
         # an existing case that differs is kept
         first = subprocess.run([launcher] + base, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         argv = list(base)
