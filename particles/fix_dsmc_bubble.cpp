@@ -638,9 +638,12 @@ void FixDSMCBubble::propose(int round, int rounds) {
   // The scopes in blocks: the draws and bounds of a block first, the partners the bound lets
   // through fetched ahead, then each scope in order as if alone. The partner is a random one of
   // ~10^2 in a list far larger than the caches, and waiting for it was a third of the time;
-  // a block has several of these loads in flight. The staged pick is made whenever the bound
-  // passes with the largest acceptance of the block's start, a superset of those the exact test
-  // in order reaches (that largest value only grows): the same proposals, in the same order.
+  // a block has several of these loads in flight, and three blocks are in flight at once (the
+  // draws of one, the partner indices of the next, the partners of the third; with a block's
+  // loads issued just before their use, waiting for the index and the partner was still ~40 %
+  // of this function). The staged pick is made whenever the bound passes with the largest
+  // acceptance of the block's staging, a superset of those the exact test in order reaches
+  // (that largest value only grows): the same proposals, in the same order.
   // Before the last round only the scopes of several sub-steps can propose (busy_): where one
   // fast bubble sets many rounds, sweeping every scope in each was most of a dense column's
   // DSMC time. The same scopes in the same order propose either way.
@@ -650,12 +653,18 @@ void FixDSMCBubble::propose(int round, int rounds) {
     double u, bound, pfactor;
     std::size_t pick;  // SIZE_MAX: no partner read
   };
-  Staged staged[kBlock];
-  std::size_t staged_scope[kBlock];
+  // Three blocks in flight: the draws of block b + 2, the partner indices of b + 1 (fetched
+  // while b + 2 drew) with their velocities and positions fetched ahead, and block b itself
+  // (its partners fetched while b + 1 was handled)
+  Staged staged_ring[3][kBlock];
+  std::size_t scope_ring[3][kBlock], staged_count[3] = {0, 0, 0};
   const bool few = round + 1 < rounds;
   const std::size_t count = few ? busy_.size() : scopes_.size();
-  for (std::size_t s0 = 0; s0 < count; s0 += kBlock) {
-    const std::size_t s1 = std::min(count, s0 + kBlock);
+  const std::size_t blocks = (count + kBlock - 1) / kBlock;
+  const auto stage = [&](std::size_t b) {
+    Staged *staged = staged_ring[b % 3];
+    std::size_t *staged_scope = scope_ring[b % 3];
+    const std::size_t s0 = b * kBlock, s1 = std::min(count, s0 + kBlock);
     std::size_t m = 0;
     for (std::size_t q = s0; q < s1; ++q) {
       const std::size_t s = few ? std::size_t(busy_[q]) : q;
@@ -691,12 +700,25 @@ void FixDSMCBubble::propose(int round, int rounds) {
         __builtin_prefetch(&scope_partners_[st.pick]);
       }
     }
-    for (std::size_t q = 0; q < m; ++q)
+    staged_count[b % 3] = m;
+  };
+  const auto fetch = [&](std::size_t b) {
+    const Staged *staged = staged_ring[b % 3];
+    for (std::size_t q = 0; q < staged_count[b % 3]; ++q)
       if (staged[q].pick != SIZE_MAX) {
         const auto j = std::size_t(scope_partners_[staged[q].pick]);
         __builtin_prefetch(v0 + 3 * j);
         if (uses_positions()) __builtin_prefetch(x0 + 3 * j);
       }
+  };
+  for (std::size_t b = 0; b < std::min<std::size_t>(2, blocks); ++b) stage(b);
+  if (blocks > 0) fetch(0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    if (b + 2 < blocks) stage(b + 2);
+    if (b + 1 < blocks) fetch(b + 1);
+    const Staged *staged = staged_ring[b % 3];
+    const std::size_t *staged_scope = scope_ring[b % 3];
+    const std::size_t m = staged_count[b % 3];
     for (std::size_t q = 0; q < m; ++q) {
       const std::size_t s = staged_scope[q];
       const Staged &st = staged[q];
