@@ -27,7 +27,7 @@ over the cross-section. Everything else follows from these and the grid, by the 
                     ran with (cases/bubble-column-t2/README.md): half the flow step, the bubble
                     step kept (unless --dt or --substeps say otherwise: at 4 cm/s the 10 mm case's
                     5 ms step let the start-up circulation reach CFL 1 at 3.4 s), the dense sparger
-                    (in.column's tries 128 and overlap 0.05, 0.2 from a hold-up of 40 %: the
+                    (in.column's tries 128 and overlap 0.05, 0.2 from DEEP_OVERLAP_HOLDUP (40 %): the
                     strict sparger owed 2.4 % of the gas at 4 cm/s, 5 cm/s needed the deeper
                     overlap), the drag implicit (integrator implicit: explicit Euler's drag ran away
                     twice at 4 cm/s) and the gas flux below
@@ -36,7 +36,7 @@ over the cross-section. Everything else follows from these and the grid, by the 
                     (scripts/drift_flux.py) of DENSE_HOLDUP or more, else the default "lagged"
                     (seed eq. 3 as written; docs/case-file.md, "Coupled runs"). Measured: the
                     periodic swarm is stable lagged at 3 cm/s (estimate 21 %, 18.7 % run) and
-                    diverges at 4 cm/s (33 %, 27 %); T2's dense points (3.5 cm/s and up, 27 %)
+                    diverges at 4 cm/s (estimate 33 %, 24 % when it diverged; 27 % implicit); T2's dense points (3.5 cm/s and up, 27 %)
                     run implicit. A plume over part of the bottom stays lagged: the scaled P1
                     (eps_s = 0.5, up to 0.52 in its densest cells) ran 2.5 s lagged with its rise
                     alternating by 1.2 % (cases/bubble-column-p1/README.md)
@@ -136,6 +136,18 @@ def dense_gas_flux(diameter, superficial, sparger_share):
     return eps >= DENSE_HOLDUP, eps
 
 
+# the drift-flux hold-up from which a dense column's sparger may overlap a bubble by 20 % of the
+# contact distance rather than 5 % (T2 at 5 cm/s: a swarm of 0.107 m/s over the nozzles)
+DEEP_OVERLAP_HOLDUP = 0.4
+
+
+def dense_sparger(dense, dense_eps):
+    """in.column's sparger and drag for a column of the rule: (tries, overlap, integrator)"""
+    if not dense:
+        return 32, 0.0, "euler"
+    return 128, (0.2 if dense_eps is None or dense_eps >= DEEP_OVERLAP_HOLDUP else 0.05), "implicit"
+
+
 def plan(size, cells, nozzles, pitch, diameter, superficial, time=20.0, dt=None, substeps=None,
          slit_cells=None, periodic_sides=False):
     """the column's numbers, checked; raises ValueError naming the option"""
@@ -190,10 +202,9 @@ def plan(size, cells, nozzles, pitch, diameter, superficial, time=20.0, dt=None,
     eps_s = min(0.5, superficial * L * D / sparger_area / terminal_velocity(diameter))
     rise = min(H, 5 * math.sqrt(sparger_area))
     plume = math.sqrt(GRAVITY * eps_s * rise) if not periodic_sides and sparger_area < 0.5 * L * D else 0.0
+    tries, overlap, integrator = dense_sparger(dense, dense_eps)
     return dict(plume=plume, plume_cfl=plume * dt / hmin, implicit_flux=implicit_flux, dense_eps=dense_eps,
-                dense=dense, tries=128 if dense else 32,
-                overlap=(0.2 if dense_eps is None or dense_eps >= 0.4 else 0.05) if dense else 0.0,
-                integrator="implicit" if dense else "euler",
+                dense=dense, tries=tries, overlap=overlap, integrator=integrator,
                 periodic=periodic_sides, L=L, D=D, H=H, cells=cells, h=h, dt=dt, substeps=substeps, steps=steps, time=time,
                 every=per_second, average_from=time / 4, checkpoint_every=5 * per_second, halo=halo,
                 filter=1.5 * hmax, slit=slit, slit_z=H - slit_cells * h[2], slit_cells=slit_cells,

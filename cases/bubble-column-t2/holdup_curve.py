@@ -18,7 +18,9 @@ asked for, and plots the curve beside the drift-flux estimate from bubbly's own 
                  the v_s that have no run in --out join the table and the plot (a curve built
                  over several sessions)
   --half-step-from  runs at this v_s (m/s) and above take half the case's flow step with half its
-                 bubble sub-steps (the bubble step kept; default 0.035): at 4 cm/s the 10 mm
+                 bubble sub-steps (the bubble step kept; default auto: the dense-column rule of
+                 scripts/bubbly_column.py, a drift-flux hold-up of DENSE_HOLDUP = 25 % or more
+                 over T2's full sparger, i.e. from 3.5 cm/s): at 4 cm/s the 10 mm
                  case's 5 ms step let the start-up circulation reach CFL 1 at 3.4 s, when the
                  bubble front met the top (README.md)
   --warm         start each run warm (in.column's warm start): bubbles at gas fraction EPS, rising
@@ -26,9 +28,11 @@ asked for, and plots the curve beside the drift-flux estimate from bubbly's own 
                  and the point is marked as warm in the CSV's `warm` column (0: from an empty
                  column, as the seed). A column that fills slowly (4-5 cm/s: its bubbles stay ~4 s
                  and a cold start still rises at 13-20 s) reaches its developed state sooner.
-  --dense-from/--dense-sparger  runs at this v_s (m/s) and above (default 0.035) give the
-                 sparger M candidates per bubble and let a bubble with none clear overlap by F of
-                 the contact distance (in.column's tries and overlap; default 128,0.05), take the
+  --dense-from/--dense-sparger  runs at this v_s (m/s) and above (default auto: the rule above)
+                 give the sparger M candidates per bubble and let a bubble with none clear overlap
+                 by F of the contact distance (in.column's tries and overlap; default auto: the
+                 generator's, 128,0.05, and 128,0.2 from a drift-flux hold-up of
+                 DEEP_OVERLAP_HOLDUP = 40 %, i.e. at 5 cm/s, which the dry sparger needs), take the
                  drag implicitly (integrator implicit) and go to DIR/vs-V[-warmEPS]-dense: over
                  the nozzles of a column at 4 cm/s the swarm holds ~31 % of gas, which the strict
                  sparger (32 candidates, no overlap) could not fill (2.4 % of the gas owed at
@@ -45,7 +49,7 @@ asked for, and plots the curve beside the drift-flux estimate from bubbly's own 
                  4 cm/s column's downflow some nozzles owed hundreds (README.md)
   --gas-flux     the gas's volume flux in the liquid's continuity ([coupling] gas_flux): lagged
                  (seed eq. 3 as written), implicit, or auto (the default): implicit at the dense
-                 runs' v_s (--dense-from and above), lagged below; implicit runs go to
+                 runs' v_s (--dense-from), lagged below; implicit runs go to
                  DIR/...-fluximplicit. Lagged, the 5 cm/s column diverged at 3.57 s in a
                  period-two mode of its dense corner (docs/case-file.md, "Coupled runs"), the
                  periodic swarm at 4 cm/s at 2 s; on T1 and the swarm at 3 cm/s the two give the
@@ -71,7 +75,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 from column_report import column_thermo, progress_series  # noqa: E402
 from drift_flux import holdup as drift_flux_holdup  # noqa: E402
-from bubbly_column import terminal_velocity  # noqa: E402
+from bubbly_column import dense_gas_flux, dense_sparger, terminal_velocity  # noqa: E402
 
 BUBBLE_DIAMETER = 0.004  # Table 7, as the case's in.column states it (scripts/bubbly new-column)
 # a point of the curve: the hold-up's mean and time spread over the window [start, end] (s) from
@@ -178,10 +182,10 @@ def main():
     ap.add_argument("--out")
     ap.add_argument("--report-only", action="store_true")
     ap.add_argument("--merge")
-    ap.add_argument("--half-step-from", type=float, default=0.035)
+    ap.add_argument("--half-step-from", default="auto")
     ap.add_argument("--warm", type=float, default=0.0)
-    ap.add_argument("--dense-from", type=float, default=0.035)
-    ap.add_argument("--dense-sparger", default="128,0.05")
+    ap.add_argument("--dense-from", default="auto")
+    ap.add_argument("--dense-sparger", default="auto")
     ap.add_argument("--grow", type=float, default=0.0)
     ap.add_argument("--push", type=int, default=0)
     ap.add_argument("--gas-flux", default="auto", choices=("auto", "lagged", "implicit"))
@@ -199,19 +203,33 @@ def main():
     if not 0 <= a.warm <= 0.3:
         sys.exit("holdup_curve.py: --warm %g: the warm start's gas fraction must lie in (0, 0.3] "
                  "(in.column), or 0 for a start from an empty column" % a.warm)
-    try:
-        tries, overlap = a.dense_sparger.split(",")
-        tries, overlap = int(tries), float(overlap)
-        assert tries >= 1 and 0 <= overlap < 1
-    except (ValueError, AssertionError):
-        sys.exit("holdup_curve.py: --dense-sparger %s: expected M,F with M >= 1 candidates and 0 <= F < 1 "
-                 "(e.g. 128,0.05)" % a.dense_sparger)
+    def speed_or_auto(option, text):
+        try:
+            return None if text == "auto" else float(text)
+        except ValueError:
+            sys.exit("holdup_curve.py: %s %s: expected a superficial velocity in m/s or auto (the "
+                     "dense-column rule of scripts/bubbly_column.py)" % (option, text))
+    half_from = speed_or_auto("--half-step-from", a.half_step_from)
+    dense_from = speed_or_auto("--dense-from", a.dense_from)
+    sparger = None
+    if a.dense_sparger != "auto":
+        try:
+            tries, overlap = a.dense_sparger.split(",")
+            sparger = int(tries), float(overlap)
+            assert sparger[0] >= 1 and 0 <= sparger[1] < 1
+        except (ValueError, AssertionError):
+            sys.exit("holdup_curve.py: --dense-sparger %s: expected M,F with M >= 1 candidates and 0 <= F < 1 "
+                     "(e.g. 128,0.05), or auto" % a.dense_sparger)
     speeds = [float(v) for v in a.vs.split(",")]
     volume, area, dt, substeps = column_volume(case)
     out = a.out or os.path.join(ROOT, "out", "t2-holdup-" + os.path.splitext(a.case)[0])
     rows = []
     for vs in speeds:
-        dense = vs >= a.dense_from
+        # the generator's dense-column rule for T2's sparger over the whole bottom
+        rule_dense, rule_eps = dense_gas_flux(BUBBLE_DIAMETER, vs, 1.0)
+        dense = rule_dense if dense_from is None else vs >= dense_from
+        half = rule_dense if half_from is None else vs >= half_from
+        tries, overlap = sparger or dense_sparger(True, rule_eps)[:2]
         gas_flux = a.gas_flux if a.gas_flux != "auto" else ("implicit" if dense else "lagged")
         run_dir = os.path.join(out, "vs-%.3f" % vs + ("-warm%.3f" % a.warm if a.warm else "") +
                                ("-dense" if dense else "") + ("-grow%g" % a.grow if a.grow > 0 else "") +
@@ -219,13 +237,13 @@ def main():
                                ("-flux%s" % gas_flux if gas_flux != "lagged" else ""))
         if not a.report_only:
             step, sets = dt, []
-            if vs >= a.half_step_from:
+            if half:
                 if substeps % 2:
                     sys.exit("holdup_curve.py: v_s = %g m/s wants half the flow step with the bubble step "
                              "kept, but %s takes %d bubble steps per flow step (odd)" % (vs, a.case, substeps))
                 step = dt / 2
                 sets = ["--set", "time.dt=%r" % step, "--set", "coupling.substeps=%d" % (substeps // 2)]
-                print("v_s = %g m/s >= --half-step-from %g: flow step %g s, %d bubble steps in it"
+                print("v_s = %g m/s (--half-step-from %s): flow step %g s, %d bubble steps in it"
                       % (vs, a.half_step_from, step, substeps // 2))
             cmd = [os.path.join(ROOT, "scripts", "bubbly"), "run", case, "--var", "vs=%g" % vs,
                    "--steps", str(int(round(a.time / step))), "--out", run_dir, "--no-post"] + sets
@@ -235,7 +253,7 @@ def main():
             if dense:
                 cmd += ["--var", "tries=%d" % tries, "--var", "overlap=%g" % overlap,
                         "--var", "integrator=implicit"]
-                print("v_s = %g m/s >= --dense-from %g: the sparger takes %d candidates, an overlap of at "
+                print("v_s = %g m/s (--dense-from %s): the sparger takes %d candidates, an overlap of at "
                       "most %g; the drag implicit; the gas flux %s" % (vs, a.dense_from, tries, overlap, gas_flux))
             if a.grow > 0:
                 cmd += ["--var", "grow=%g" % a.grow]
