@@ -200,6 +200,7 @@ void FixDSMCBubble::end_of_step() {
   // moved more than half the shell (Algorithm 3.1 lines 19-23); the local indices they hold are
   // valid exactly until then
   timer_.start();
+  signs_swept_ = positions_swept_ = false;  // (LAMMPS's integration may have made a -0.0)
   if (neighbor->ago == 0 || scopes_step_ < 0) {
     build_scopes();
     if (boundary_momentum_) find_owners();
@@ -835,6 +836,7 @@ void FixDSMCBubble::resolve(int round, int rounds) {
     }
     if (across) {
       exchange_ = Exchange::priority;
+      best_written_.clear();
       comm_timer_.start();
       comm->reverse_comm_fix(this, 2);
       comm->forward_comm_fix(this, 2);
@@ -843,6 +845,7 @@ void FixDSMCBubble::resolve(int round, int rounds) {
 
     // (3) the winners collide; a ghost partner's velocity change goes to its owner
     pending_.clear();
+    ghost_kicked_.clear();
     for (const auto &p : proposals_) {
       if (best_[std::size_t(p.i)] != p.prio || best_[std::size_t(p.j)] != p.prio) {
         pending_.push_back(p);
@@ -876,6 +879,7 @@ void FixDSMCBubble::resolve(int round, int rounds) {
           for (int d = 0; d < 3; ++d) x[p.j][d] += dvj[d] * shift_;
       } else {
         for (int d = 0; d < 3; ++d) impulse_[std::size_t(4 * p.j + d)] = dvj[d];
+        ghost_kicked_.push_back(p.j);
         remote_partners_ += 1;
         if (boundary_momentum_) {
           // i's side of a pair across a process boundary; j's owner books its side on arrival
@@ -892,6 +896,7 @@ void FixDSMCBubble::resolve(int round, int rounds) {
     }
     if (across) {
       exchange_ = Exchange::impulse;
+      impulse_written_.clear();
       comm_timer_.start();
       comm->reverse_comm_fix(this, 5);
       comm_timer_.stop();
@@ -899,7 +904,7 @@ void FixDSMCBubble::resolve(int round, int rounds) {
       const auto flips = [](double a, double b) {
         return a == 0 && std::signbit(a) && !std::signbit(b);
       };
-      for (int q = 0; q < atom->nlocal; q++) {
+      const auto apply = [&](int q) {
         double *dv = &impulse_[std::size_t(4 * q)];
         const bool kicked = dv[0] != 0 || dv[1] != 0 || dv[2] != 0;
         const double old2 = kicked ? speed2(v[q]) : 0.0;
@@ -923,11 +928,39 @@ void FixDSMCBubble::resolve(int round, int rounds) {
           boundary_collisions_[a] += 1;
         }
         for (int d = 0; d < 4; ++d) dv[d] = 0;
+      };
+      // the local bubbles the exchange reached and, at the step's first such pass, those with a
+      // -0.0 (velocity; position when this round moves them), in the order of a sweep over all
+      // (the boundary momentum is a sum), each once: every other one holds a zero impulse and
+      // no -0.0, so that applying it would change nothing
+      const int nlocal = atom->nlocal;
+      applied_.clear();
+      for (const int q : impulse_written_)
+        if (q < nlocal) applied_.push_back(q);
+      const bool scan_v = !signs_swept_, scan_x = shift_ != 0 && !positions_swept_;
+      if (scan_v || scan_x) {
+        const auto negative_zero = [](const double *a) {
+          return (a[0] == 0 && std::signbit(a[0])) || (a[1] == 0 && std::signbit(a[1])) ||
+                 (a[2] == 0 && std::signbit(a[2]));
+        };
+        for (int q = 0; q < nlocal; q++)
+          if ((scan_v && negative_zero(v[q])) || (scan_x && negative_zero(x[q])))
+            applied_.push_back(q);
+        signs_swept_ = true;
+        positions_swept_ = positions_swept_ || scan_x;
       }
-      // ghosts may have passed impulses on (several swaps): all of them are reset
-      std::fill(impulse_.begin() + 4 * std::ptrdiff_t(atom->nlocal), impulse_.end(), 0.0);
+      std::sort(applied_.begin(), applied_.end());
+      applied_.erase(std::unique(applied_.begin(), applied_.end()), applied_.end());
+      for (const int q : applied_) apply(q);
+      // ghosts may have passed impulses on (several swaps): every ghost written is reset
+      for (const int q : ghost_kicked_)
+        for (int d = 0; d < 4; ++d) impulse_[std::size_t(4 * q + d)] = 0.0;
+      for (const int q : impulse_written_)
+        if (q >= nlocal)
+          for (int d = 0; d < 4; ++d) impulse_[std::size_t(4 * q + d)] = 0.0;
       // the communication set priorities of atoms no proposal here names
-      std::fill(best_.begin(), best_.end(), -1.0);
+      for (const int q : best_written_) best_[std::size_t(q)] = -1.0;
+      for (const auto &p : proposals_) best_[std::size_t(p.i)] = best_[std::size_t(p.j)] = -1.0;
     } else {
       for (const auto &p : proposals_) best_[std::size_t(p.i)] = best_[std::size_t(p.j)] = -1.0;
     }
@@ -1038,8 +1071,10 @@ void FixDSMCBubble::unpack_forward_comm(int n, int first, double *buf) {
     return;
   }
   if (exchange_ == Exchange::priority) {
-    unpack_changes(n, 1, buf,
-                   [&](int q, const double *in) { best_[std::size_t(first + q)] = in[0]; });
+    unpack_changes(n, 1, buf, [&](int q, const double *in) {
+      best_[std::size_t(first + q)] = in[0];
+      best_written_.push_back(first + q);
+    });
     return;
   }
   double **v = atom->v, **x = atom->x;
@@ -1080,12 +1115,14 @@ void FixDSMCBubble::unpack_reverse_comm(int n, int *list, double *buf) {
   if (exchange_ == Exchange::priority) {
     unpack_changes(n, 1, buf, [&](int q, const double *in) {
       best_[std::size_t(list[q])] = std::max(best_[std::size_t(list[q])], in[0]);
+      best_written_.push_back(list[q]);
     });
     return;
   }
   // accumulate: with several swaps the target may itself be a ghost that passes it on
   unpack_changes(n, 4, buf, [&](int q, const double *in) {
     for (int d = 0; d < 4; ++d) impulse_[std::size_t(4 * list[q] + d)] += in[d];
+    impulse_written_.push_back(list[q]);
   });
 }
 

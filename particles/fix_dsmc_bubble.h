@@ -160,6 +160,15 @@ class FixDSMCBubble : public Fix {
   int pair_index(int a, int b) const;
   std::vector<double> best_;     // highest priority of a proposal touching each bubble
   std::vector<double> impulse_;  // velocity change of ghost partners, 3 per atom
+  // what the exchanges of a pass wrote into best_ and impulse_ (the atoms of the messages), and
+  // the ghosts given an impulse here: a pass resets and applies those, not every atom
+  std::vector<int> best_written_, impulse_written_, ghost_kicked_, applied_;
+  // Adding a zero impulse turns a -0.0 of a velocity (a position, with shift_) into +0.0; the
+  // sweep over every local bubble that once applied the impulses did so for all of them at each
+  // pass. Nothing in a step makes a -0.0 again once they are +0.0 (a sum is -0.0 only if both
+  // terms are), so the first such pass of a step sweeps every bubble and the others only
+  // those the exchange touched: the same bits
+  bool signs_swept_ = false, positions_swept_ = false;
   Exchange exchange_ = Exchange::priority;
   // The exchanges of resolve carry only what a pass changed (a pass changes a few bubbles of
   // the many ghosts): a count, then the index in the swap's list and the values of each, or
