@@ -202,8 +202,10 @@ void FixDSMCBubble::end_of_step() {
   timer_.start();
   signs_swept_ = positions_swept_ = false;  // (LAMMPS's integration may have made a -0.0)
   if (neighbor->ago == 0 || scopes_step_ < 0) {
+    scope_timer_.start();
     build_scopes();
     if (boundary_momentum_) find_owners();
+    scope_timer_.stop();
   }
   scopes_step_ = update->ntimestep;
   // the work of the step: the pairs in this rank's scopes (the density the proposals draw on)
@@ -1138,6 +1140,7 @@ void FixDSMCBubble::find_owners() {
 void FixDSMCBubble::post_run() {
   timer_.report(lmp, world, "dsmc/bubble (scopes, proposals, collisions)");
   comm_timer_.report(lmp, world, "dsmc/bubble communication (within the above)");
+  scope_timer_.report(lmp, world, "dsmc/bubble scope rebuilds (within the above)");
   if (boundary_momentum_) report_boundary_momentum();
 }
 
