@@ -108,8 +108,6 @@ void FixDSMCBubble::init() {
                "Fix dsmc/bubble requires pair_style dsmc/bubble (it provides the searching scope)");
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "Fix dsmc/bubble requires atom_style sphere (radius and rmass)");
-  if (!comm->ghost_velocity)
-    error->all(FLERR, "Fix dsmc/bubble requires ghost velocities: add 'comm_modify vel yes'");
   if (uses_positions() && domain->triclinic)
     error->all(FLERR,
                "Fix dsmc/bubble collision seed needs an orthogonal box (it "
@@ -132,6 +130,9 @@ void FixDSMCBubble::init() {
         std::none_of(std::begin(quiet), std::end(quiet),
                      [&](const char *q) { return std::strcmp(q, modify->fix[f]->style) == 0; }))
       sync_ghosts_ = true;
+  // without 'comm_modify vel yes' LAMMPS sends the ghosts no velocities: the fix sends them
+  // itself at the start of its step (then LAMMPS's step sends 3 doubles a ghost, not 6)
+  if (!comm->ghost_velocity) sync_ghosts_ = true;
   if (uses_positions() && !neighbor->dist_check && comm->me == 0)
     error->warning(FLERR,
                    "Fix dsmc/bubble collision seed keeps a Verlet list of Rs + skin, "
@@ -447,6 +448,15 @@ void FixDSMCBubble::build_scopes() {
       sc.weights = int(first_weight);
     scopes_.push_back(sc);
   }
+  // built in bin order (the cells a scope reads stay in cache), kept in the order of the local
+  // atoms: each step's sweeps then read i's velocity, position and id in memory order. No
+  // result depends on the order of the scopes (each bubble collides at most once a pass)
+  scope_order_.assign(std::size_t(atom->nlocal) + 1, 0);
+  for (const auto &sc : scopes_) scope_order_[std::size_t(sc.i) + 1] += 1;
+  for (std::size_t q = 1; q < scope_order_.size(); ++q) scope_order_[q] += scope_order_[q - 1];
+  sorted_scopes_.resize(scopes_.size());
+  for (const auto &sc : scopes_) sorted_scopes_[std::size_t(scope_order_[std::size_t(sc.i)]++)] = sc;
+  scopes_.swap(sorted_scopes_);
 }
 
 double FixDSMCBubble::fastest_speed() {

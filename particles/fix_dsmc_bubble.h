@@ -121,7 +121,8 @@ class FixDSMCBubble : public Fix {
   };
   template <class T>
   using Big = std::vector<T, bubbly::dsmc::HugePageAllocator<T>>;
-  Big<Scope> scopes_;
+  Big<Scope> scopes_, sorted_scopes_;  // (the second: scratch of build_scopes)
+  std::vector<int> scope_order_;       // scratch of build_scopes
   bigint scopes_step_ = -1;  // last step the scopes were used (-1: never built)
   // the scopes of more than one sub-step this step, in order: the only ones that propose in a
   // round before the last (a scope of one sub-step proposes in the last round alone)
