@@ -23,7 +23,7 @@ benches=(
   "accuracy-3d|bench/cavity3d_accuracy.sh 32|the lid-driven cube's centreline deviations (Barton, central, QUICK) beside icoFoam's"
   "steady-3d|bench/steady_state.py --dim 3 --cells 32 --set solver.pressure_tolerance=1e-3|time to steady state of the cube, bubbly-flow beside icoFoam"
   "steady-2d|bench/steady_state.py --dim 2 --cells 128 --every 400 --set solver.pressure_tolerance=1e-3 bubbly:projection:barton:0.4 bubbly:projection:quick:0.6 icofoam:0.4 icofoam:0.8|time to steady state of the 128^2 cavity, bubbly-flow beside icoFoam"
-  "dsmc|env REPEAT=3 FDT=0.02 bench/dsmc.sh 46 1 2|DSMC against the soft spheres at phi = 0.1 and 0.3 (fastest of 3)"
+  "dsmc|env REPEAT=3 FDT=0.02 bench/dsmc.sh 46 1 2|DSMC against the soft spheres at phi = 0.1 and 0.3 (median of 3 pairs)"
   "dsmc-seed-step|env DTB=5e-5 STEPS=1000 PHIS=0.1 bench/dsmc.sh 46 1 2|DSMC us per bubble-step at the seed's step"
   "exchange|bench/exchange.sh 100|the coupler's exchange on a 64^3 grid"
   "pilot-p1|bench/pilot.sh p1 10|P1 at full size: memory and core-s per flow step"

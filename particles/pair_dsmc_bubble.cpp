@@ -138,7 +138,7 @@ void PairDSMCBubble::bin_atoms(int groupbit, double radius) {
     bin_lo_[d] = lo[d];
     bin_size_[d] = extent > 0 ? extent / nbins_[d] : target;
     if (bin_size_[d] < target) bin_size_[d] = target;  // rounding: never below R / 3
-    reach_[d] = int(std::ceil(radius_ / bin_size_[d]));
+    reach_[d] = std::min(kMaxReach, int(std::ceil(radius_ / bin_size_[d])));
     total *= nbins_[d];
   }
   // the rows of cells (dy, dz) and their reach in x whose nearest points can lie within R of
@@ -197,12 +197,41 @@ void PairDSMCBubble::scope_of(int i, std::vector<uint64_t> &keys, double inner_r
   const uint64_t own = uint64_t(uint32_t(ti)) << 32;
   const int *start = bin_start_.data();
   const double xi0 = xi[0], xi1 = xi[1], xi2 = xi[2];
+  // each row is cut to the cells within R of i itself, not of i's cell: the gap from i to the
+  // row's cells in y and z leaves a half-width w in x, and only the cells x_i +- w are read (a
+  // scope then reads ~2x its partners, against ~3x for the cell's stencil). In cell units, with
+  // margins that keep every atom the distance test below would take: an atom of the row within
+  // R lies within w of x_i, and the binning of its x is monotone
+  const double wide2 = rs2 * (1 + 1e-9);
+  double gap2[2][kMaxReach * 2 + 1];  // the squared gaps from i to the rows dy and dz away
+  for (int d = 1; d < 3; ++d)
+    for (int k = -reach_[d]; k <= reach_[d]; ++k) {
+      const double g = std::max({0.0, bin_lo_[d] + (b[d] + k) * bin_size_[d] - xi[d],
+                                 xi[d] - (bin_lo_[d] + (b[d] + k + 1) * bin_size_[d])});
+      gap2[d - 1][k + reach_[d]] = g * g;
+    }
+  const double u0 = (xi0 - bin_lo_[0]) / bin_size_[0], per_cell = (1 + 1e-9) / bin_size_[0];
+  // the ranges of all rows first: their roots then overlap rather than each waiting for the
+  // last row's distances
+  int ranges[2 * kMaxRows];
+  int nranges = 0;
   for (const auto &r : stencil_rows_) {
     const int cy = b[1] + r.dy, cz = b[2] + r.dz;
     if (cy < 0 || cy >= nbins_[1] || cz < 0 || cz >= nbins_[2]) continue;
+    const double left2 = wide2 - gap2[0][r.dy + reach_[1]] - gap2[1][r.dz + reach_[2]];
+    if (left2 <= 0) continue;
+    const double w = std::sqrt(left2) * per_cell + 1e-9;
     const int row = (cz * nbins_[1] + cy) * nbins_[0];
-    const int k0 = start[row + std::max(x0, b[0] - r.reach_x)];
-    const int k1 = start[row + std::min(x1, b[0] + r.reach_x) + 1];
+    // (floor without a library call: the cell units stay far inside an int's range)
+    const double lo_cell = u0 - w, hi_cell = u0 + w;
+    const int c0 = int(lo_cell) - (lo_cell < int(lo_cell));
+    const int c1 = int(hi_cell) - (hi_cell < int(hi_cell));
+    ranges[2 * nranges] = row + std::max(std::max(x0, b[0] - r.reach_x), c0);
+    ranges[2 * nranges + 1] = row + std::min(std::min(x1, b[0] + r.reach_x), c1) + 1;
+    nranges += ranges[2 * nranges + 1] > ranges[2 * nranges];
+  }
+  for (int q = 0; q < nranges; ++q) {
+    const int k0 = start[ranges[2 * q]], k1 = start[ranges[2 * q + 1]];
     if (keys.size() < n + std::size_t(k1 - k0)) keys.resize(2 * (n + std::size_t(k1 - k0)));
     uint64_t *out = keys.data();
     for (int k = k0; k < k1; ++k) {
