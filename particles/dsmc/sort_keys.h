@@ -4,8 +4,8 @@
 // insertion sort of what the buckets leave out of order; when the ids crowd into a few buckets
 // (a column's bubbles rise in the batches they were released in, with consecutive ids), an LSD
 // radix sort on the id's three low bytes, whose cost does not depend on how the ids spread;
-// std::sort for short lists and ids of 2^24 and beyond. The result is std::sort's, as the ids of
-// a scope are unique.
+// std::sort for lists of 16 keys or fewer and ids of 2^24 and beyond. The result is
+// std::sort's, as the ids of a scope are unique.
 #pragma once
 
 #include <algorithm>
@@ -59,7 +59,9 @@ inline void radix_sort_by_id(std::vector<uint64_t> &keys, std::vector<uint64_t> 
 inline void sort_by_id(std::vector<uint64_t> &keys, std::vector<uint64_t> &scratch,
                        unsigned *bunched = nullptr) {
   const std::size_t n = keys.size();
-  if (n < 48) {
+  // std::sort from 17 keys on partitions, and on random ids mispredicts most of its branches:
+  // 0.5-1.4 us for 24-47 keys against 0.16-0.3 us for the buckets (a dilute scope's size)
+  if (n <= 16) {
     std::sort(keys.begin(), keys.end());  // (insertion sort at this size)
     return;
   }

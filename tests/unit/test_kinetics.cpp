@@ -83,7 +83,8 @@ TEST(ScopeKeys, SortIsStdSort) {
   std::mt19937_64 rng(11);
   std::vector<uint64_t> scratch;
   for (const uint64_t id_range : {uint64_t(200), uint64_t(100000), uint64_t(1) << 31, uint64_t(0)})
-    for (const std::size_t n : {std::size_t(0), std::size_t(1), std::size_t(47), std::size_t(48),
+    for (const std::size_t n : {std::size_t(0), std::size_t(1), std::size_t(16), std::size_t(17),
+                                std::size_t(47), std::size_t(48),
                                 std::size_t(153), std::size_t(1000)}) {
       std::vector<uint64_t> ids;
       const std::size_t want = id_range ? std::min<std::size_t>(n, id_range) : n;
