@@ -131,7 +131,7 @@ void FixDSMCBubble::init() {
                      [&](const char *q) { return std::strcmp(q, modify->fix[f]->style) == 0; }))
       sync_ghosts_ = true;
   // without 'comm_modify vel yes' LAMMPS sends the ghosts no velocities: the fix sends them
-  // itself at the start of its step (then LAMMPS's step sends 3 doubles a ghost, not 6)
+  // itself at the start of its step (LAMMPS's step then sends 3 values a ghost, not 9)
   if (!comm->ghost_velocity) sync_ghosts_ = true;
   if (uses_positions() && !neighbor->dist_check && comm->me == 0)
     error->warning(FLERR,
@@ -455,7 +455,8 @@ void FixDSMCBubble::build_scopes() {
   for (const auto &sc : scopes_) scope_order_[std::size_t(sc.i) + 1] += 1;
   for (std::size_t q = 1; q < scope_order_.size(); ++q) scope_order_[q] += scope_order_[q - 1];
   sorted_scopes_.resize(scopes_.size());
-  for (const auto &sc : scopes_) sorted_scopes_[std::size_t(scope_order_[std::size_t(sc.i)]++)] = sc;
+  for (const auto &sc : scopes_)
+    sorted_scopes_[std::size_t(scope_order_[std::size_t(sc.i)]++)] = sc;
   scopes_.swap(sorted_scopes_);
 }
 

@@ -190,7 +190,8 @@ class FixDSMCBubble : public Fix {
   // their owners: then a step starts with an exchange of every velocity (set at init)
   bool sync_ghosts_ = false;
   bool send_all_ = false;  // the velocity exchange sends every atom of its lists
-  bubbly::PhaseTimer timer_, comm_timer_, scope_timer_;  // the step, its collectives, its scope rebuilds
+  // the step, its collectives, its scope rebuilds
+  bubbly::PhaseTimer timer_, comm_timer_, scope_timer_;
 
   // boundary_momentum yes: the momentum this rank's bubbles received in collisions with the
   // bubbles of each rank b (3 per rank), and how many (seed eq. 12, Table 4)

@@ -60,7 +60,8 @@ class PairDSMCBubble : public Pair {
   // the bins of bin_atoms(): x fastest, so that the cells of one row are one range of atoms
   double bin_lo_[3] = {0, 0, 0}, bin_size_[3] = {1, 1, 1};
   int nbins_[3] = {1, 1, 1}, reach_[3] = {1, 1, 1};
-  static constexpr int kMaxReach = 3;  // cells of at least R / 3: at most 3 cells to R
+  // cells of at least R / 3: 3 cells to R, 4 where the rounding of R / 3 makes it 3 + 1 ulp
+  static constexpr int kMaxReach = 4;
   static constexpr int kMaxRows = (2 * kMaxReach + 1) * (2 * kMaxReach + 1);
   std::vector<int> bin_start_;  // first binned atom of each cell, and the total at the end
   mutable std::vector<uint64_t> sort_scratch_;  // scope_of's key sort
