@@ -966,11 +966,10 @@ void FixDSMCBubble::resolve(int round, int rounds) {
       applied_.erase(std::unique(applied_.begin(), applied_.end()), applied_.end());
       for (const int q : applied_) apply(q);
       // ghosts may have passed impulses on (several swaps): every ghost written is reset
-      for (const int q : ghost_kicked_)
-        for (int d = 0; d < 4; ++d) impulse_[std::size_t(4 * q + d)] = 0.0;
+      const auto clear_impulse = [&](int q) { std::fill_n(&impulse_[std::size_t(4 * q)], 4, 0.0); };
+      for (const int q : ghost_kicked_) clear_impulse(q);
       for (const int q : impulse_written_)
-        if (q >= nlocal)
-          for (int d = 0; d < 4; ++d) impulse_[std::size_t(4 * q + d)] = 0.0;
+        if (q >= nlocal) clear_impulse(q);
       // the communication set priorities of atoms no proposal here names
       for (const int q : best_written_) best_[std::size_t(q)] = -1.0;
       for (const auto &p : proposals_) best_[std::size_t(p.i)] = best_[std::size_t(p.j)] = -1.0;

@@ -211,6 +211,8 @@ void PairDSMCBubble::scope_of(int i, std::vector<uint64_t> &keys, double inner_r
       gap2[d - 1][k + reach_[d]] = g * g;
     }
   const double u0 = (xi0 - bin_lo_[0]) / bin_size_[0], per_cell = (1 + 1e-9) / bin_size_[0];
+  // (floor without a library call: the cell units stay far inside an int's range)
+  const auto floor_int = [](double u) { return int(u) - (u < int(u)); };
   // the ranges of all rows first: their roots then overlap rather than each waiting for the
   // last row's distances
   int ranges[2 * kMaxRows];
@@ -222,12 +224,9 @@ void PairDSMCBubble::scope_of(int i, std::vector<uint64_t> &keys, double inner_r
     if (left2 <= 0) continue;
     const double w = std::sqrt(left2) * per_cell + 1e-9;
     const int row = (cz * nbins_[1] + cy) * nbins_[0];
-    // (floor without a library call: the cell units stay far inside an int's range)
-    const double lo_cell = u0 - w, hi_cell = u0 + w;
-    const int c0 = int(lo_cell) - (lo_cell < int(lo_cell));
-    const int c1 = int(hi_cell) - (hi_cell < int(hi_cell));
-    ranges[2 * nranges] = row + std::max(std::max(x0, b[0] - r.reach_x), c0);
-    ranges[2 * nranges + 1] = row + std::min(std::min(x1, b[0] + r.reach_x), c1) + 1;
+    ranges[2 * nranges] = row + std::max(std::max(x0, b[0] - r.reach_x), floor_int(u0 - w));
+    ranges[2 * nranges + 1] =
+        row + std::min(std::min(x1, b[0] + r.reach_x), floor_int(u0 + w)) + 1;
     nranges += ranges[2 * nranges + 1] > ranges[2 * nranges];
   }
   for (int q = 0; q < nranges; ++q) {
